@@ -34,9 +34,18 @@ const std::vector<StandardColumn>& standard_columns() {
   return cols;
 }
 
-std::vector<Column> output_columns(const sph::Particles& particles, sph::Geometry) {
+void for_each_output_column(const sph::Particles& particles, sph::Geometry,
+                            const std::function<void(const Column&)>& sink) {
   const std::size_t n = particles.owned();
-  std::vector<Column> cols;
+  std::vector<std::string> written;
+  Column c;  // the one buffer
+  auto hand_out = [&](std::string name, const std::string& unit, bool integer) {
+    c.name = std::move(name);
+    c.unit = unit;
+    c.integer = integer;
+    sink(c);
+    written.push_back(c.name);
+  };
   auto names_of = [](const sph::FieldDesc& d) {
     const auto it = renamed_fields().find(d.name);
     return it != renamed_fields().end() ? it->second : d.components;
@@ -46,11 +55,11 @@ std::vector<Column> output_columns(const sph::Particles& particles, sph::Geometr
     const auto names = names_of(f.desc);
     const std::size_t nc = f.components();
     for (std::size_t k = 0; k < nc; ++k) {
-      Column c{k < names.size() ? names[k] : f.desc.components[k], f.desc.unit, false, {}, {}};
+      c.ints.clear();
       c.reals.resize(n);
       for (std::size_t i = 0; i < n; ++i)
         c.reals[i] = f.data[i * nc + k];
-      cols.push_back(std::move(c));
+      hand_out(k < names.size() ? names[k] : f.desc.components[k], f.desc.unit, false);
     }
   }
   for (const auto& f : particles.int_fields()) {
@@ -58,25 +67,29 @@ std::vector<Column> output_columns(const sph::Particles& particles, sph::Geometr
     const auto names = names_of(f.desc);
     const std::size_t nc = f.components();
     for (std::size_t k = 0; k < nc; ++k) {
-      Column c{k < names.size() ? names[k] : f.desc.components[k], f.desc.unit, true, {}, {}};
+      c.reals.clear();
       c.ints.resize(n);
       for (std::size_t i = 0; i < n; ++i)
         c.ints[i] = f.data[i * nc + k];
-      cols.push_back(std::move(c));
+      hand_out(k < names.size() ? names[k] : f.desc.components[k], f.desc.unit, true);
     }
   }
   // Pad the standard list with zeros.
   for (const auto& s : standard_columns()) {
-    const bool present =
-        std::any_of(cols.begin(), cols.end(), [&](const Column& c) { return c.name == s.name; });
-    if (present) continue;
-    Column c{s.name, s.unit, s.integer, {}, {}};
+    if (std::find(written.begin(), written.end(), s.name) != written.end()) continue;
+    c.reals.clear();
+    c.ints.clear();
     if (s.integer)
       c.ints.assign(n, 0);
     else
       c.reals.assign(n, 0.0);
-    cols.push_back(std::move(c));
+    hand_out(s.name, s.unit, s.integer);
   }
+}
+
+std::vector<Column> output_columns(const sph::Particles& particles, sph::Geometry g) {
+  std::vector<Column> cols;
+  for_each_output_column(particles, g, [&](const Column& c) { cols.push_back(c); });
   return cols;
 }
 

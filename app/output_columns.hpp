@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,13 @@ struct StandardColumn {
 };
 const std::vector<StandardColumn>& standard_columns();
 
+// Builds the columns one at a time into one buffer and hands each to `sink` (then reuses the
+// buffer): a writer holds one column at a time, not all ~23 (8 B per particle each, which at the
+// output's moment of peak memory was ~200 B per particle of a 2D run, measured with heaptrack).
+void for_each_output_column(const sph::Particles& particles, sph::Geometry g,
+                            const std::function<void(const Column&)>& sink);
+
+// All columns at once (tests and small runs): copies of what for_each_output_column hands out.
 std::vector<Column> output_columns(const sph::Particles& particles, sph::Geometry g);
 
 }  // namespace sphimpact::app

@@ -34,7 +34,6 @@ std::string ParticleOutput::step_file(int index) const {
 
 void ParticleOutput::write(const sph::Particles& particles, double time) {
   const int index = steps_written();
-  const std::vector<Column> cols = output_columns(particles, geometry_);
   StepInfo info;
   info.time = time;
   info.n = particles.owned();
@@ -45,19 +44,19 @@ void ParticleOutput::write(const sph::Particles& particles, double time) {
     // For readers that must know how to interpret x, y (RZ: x = r, y = z).
     h5::write_attr(group, "geometry", geometry_name(geometry_));
     h5::write_attr(group, "kernel", kernel_name(kernel_));
-    for (const Column& c : cols) {
+    info.columns.clear();  // a retried write starts its list afresh
+    for_each_output_column(particles, geometry_, [&](const Column& c) {
       if (c.integer)
         h5::write_int64s(group, c.name, c.ints, c.unit);
       else
         h5::write_doubles(group, c.name, c.reals, c.unit);
-    }
+      info.columns.emplace_back(c.name, c.integer);
+    });
     std::vector<std::int64_t> conn(info.n);
     for (std::size_t i = 0; i < info.n; ++i)
       conn[i] = std::int64_t(i);
     h5::write_int64s(file, kConnectivity, conn);
   });
-  for (const Column& c : cols)
-    info.columns.emplace_back(c.name, c.integer);
   steps_.push_back(std::move(info));
   write_index();
 }

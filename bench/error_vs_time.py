@@ -23,9 +23,12 @@ Error measures (all relative or normalised, so that the scenes share one plot):
             particle nearest (0.2, 0) at t = 0; outputs every 2.5 ms, crossings linearly
             interpolated), run to 0.3 s (two crossings, T/4 and 3T/4: half a period).
             4, 5, 6 and 7 particles through the thickness.
-  taylor    relative error of the final length |L - 16.21 mm| / 16.21 mm at 80 us, L = y_max -
+  taylor    relative error of the final length |L - 17.35 mm| / 17.35 mm at 80 us, L = y_max -
             y_min + dx (particle centres sit dx/2 inside the faces); 4, 6, 10 and 16 particles
-            across the radius.
+            across the radius. 17.35 mm is the independent FE computation with the same
+            Johnson-Cook constants (bench/taylor_fe.py at R/20, the reference of the [taylor][fe]
+            test): a discretisation error. The experiment's 16.21 mm (Zerilli-Armstrong 1987)
+            is printed beside it; it differs from the model's own answer by +7% (docs/solver.md).
 
 Option sets: one change at a time from each scene's base: kernel (cubic-spline, wendland-c2,
 wendland-c4: the two the base does not use), numerics.kernel_gradient_correction toggled,
@@ -62,7 +65,8 @@ PLATE_THICKNESS, PLATE_LENGTH = 0.02, 0.2  # m
 PLATE_END_TIME, PLATE_OUTPUT = 0.3, 2.5e-3  # s
 
 KERNELS = ("cubic-spline", "wendland-c2", "wendland-c4")
-TAYLOR_LENGTH = 16.21e-3  # m
+TAYLOR_LENGTH = 17.35e-3  # m: FE with the same constants (tests/sph/test_taylor.cpp)
+TAYLOR_EXPERIMENT = 16.21e-3  # m: the measured specimen, for the table only
 TAYLOR_RADIUS = 3.81e-3
 # Resolutions (particles through the plate thickness, across the bar radius): the cost grows as
 # n^3 (particles n^2, steps n); these keep the full run within ~15 min at ~3e5 particle-steps/s.
@@ -178,7 +182,9 @@ def taylor_error(res, dx):
     _, s = bc.read_final(res, ["y"])
     y = np.asarray(s["y"])
     length = float(y.max() - y.min() + dx)
-    return abs(length - TAYLOR_LENGTH) / TAYLOR_LENGTH, {"length mm": length * 1e3}
+    return abs(length - TAYLOR_LENGTH) / TAYLOR_LENGTH, {
+        "length mm": length * 1e3,
+        "vs experiment": (length - TAYLOR_EXPERIMENT) / TAYLOR_EXPERIMENT}
 
 
 # --- the scenes ------------------------------------------------------------------------------

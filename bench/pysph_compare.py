@@ -64,6 +64,7 @@ SPEED_ONLY_INTERVAL = 1.0  # s: beyond every scene's end time, so output at star
 
 
 def run_pysph(name: str, steps: int, tf: float, work: str) -> dict:
+    work = os.path.abspath(work)  # the driver runs in `work`: a relative --json would land below it
     os.makedirs(work, exist_ok=True)
     out = os.path.join(work, f"pysph_{name}.json")
     cmd = [PYTHON, os.path.join(HERE, "pysph_driver.py"), name, "--max-steps", str(steps),

@@ -6,7 +6,10 @@ threads; then the savings of skipping what a scene does not need.
 
 Size: dx is scaled from the scene's own (dx = dx0 (N0 / N)^(1/D), N0 from `sphimpact check`).
 Each size runs run.max_steps steps (short: the rate settles after a few steps) with output only
-at the start and the end. Reported per run:
+at the start and the end, and with dormant particles off: in the first steps the wave has
+reached only a few rows of the glass, and the dormant rows would be counted as particle-steps
+at almost no cost (at 1e5: 2.9e6 with them against 7.2e5 without). The rates are those of the
+full computation; what dormancy saves is its own row of the savings table. Reported per run:
   - particle-steps/s per core from the solver's stage timers (particles x steps / sum of
     summary.json stage_seconds / threads), from the run's whole wall time (setup and output
     included; the summary's particle_steps_per_second / threads), and per CPU second of the
@@ -20,8 +23,12 @@ Savings (glass scene, 1 thread), each a pair of runs that differ in one key:
   - numerics.dormant_particles true / false, on the first microseconds and on the whole run
     (with a check that both end in the same state: largest position difference);
   - numerics.neighbour_skin 0 (rebuild every step) / default;
-XX
+  - output about once per step (run.output_interval = the default run's median dt, so
     that the clip to the output time barely changes the steps) / the scene's default.
+State fields per scene (what "fields exist only for materials that need them" saves): each
+scene of FIELD_SCENES runs one step and its checkpoint.h5 is read (it holds every registered
+field, ghost rows included): bytes of state per row, and the optional fields the scene's
+materials did not ask for, against the union of all of them.
 Outputs under --work-dir: throughput.md and throughput.json.
 """
 from __future__ import annotations
@@ -52,6 +59,12 @@ EARLY_TIME, QUICK_EARLY_TIME = 2e-6, 1e-6
 WHOLE_DX, EARLY_DX = 5e-4, 2.5e-4
 SKIN_TIME, OUTPUT_TIME = 3e-6, 1e-6
 QUICK_WHOLE_TIME = 5e-6
+# Scenes whose materials need different optional state: a gas (no deviator, damage, entropy or
+# plastic strain), an elastic-plastic metal without damage, the two damage seed scenes.
+FIELD_SCENES = (("sod (ideal gas)", "setups/verification/sod.toml"),
+                ("wilkins (aluminium, no damage)", "setups/verification/wilkins_flyer_plate.toml"),
+                ("glass block (seed)", GLASS),
+                ("concrete slab (seed)", "setups/concrete_slab.toml"))
 PARTICLES_LINE = re.compile(r"^particles\s+(\d+)\s+total", re.M)
 LOG_STEP = re.compile(r"^step\s+\d+\s+t\s+\S+\s+dt\s+(\S+)")
 
@@ -117,7 +130,8 @@ def throughput_runs(args, binary) -> tuple[list[list], list[list]]:
                 out = os.path.join(args.work_dir, "throughput", label.replace(" ", "_"),
                                    f"n{int(n)}_t{threads}")
                 n_steps = STEPS_AT_1E6 if n >= 1e6 else steps
-                sets = {"numerics.dx": dx, "run.max_steps": n_steps, "run.output_interval": 1.0}
+                sets = {"numerics.dx": dx, "run.max_steps": n_steps, "run.output_interval": 1.0,
+                        "numerics.dormant_particles": False}
                 res = bc.run_scene(binary, scene, out, sets, threads=threads,
                                    measure_memory=True)
                 if not res.ok:
@@ -215,7 +229,36 @@ def savings_runs(args, binary) -> list[list]:
     return rows
 
 
-def report(rows, shares, saves) -> str:
+def state_fields(res: bc.RunResult) -> tuple[int, float, set[str]]:
+    """(rows, state bytes per row, field names) of a run's checkpoint.h5."""
+    import h5py  # noqa: PLC0415 (only this table reads HDF5 directly)
+    with h5py.File(os.path.join(res.out, "checkpoint.h5"), "r") as f:
+        fields = f["fields"]
+        rows = int(fields["id"].shape[0])
+        total = sum(fields[k].size * fields[k].dtype.itemsize for k in fields)
+        return rows, total / rows, set(fields)
+
+
+def field_runs(args, binary) -> list[list]:
+    runs = []
+    for label, rel in FIELD_SCENES:
+        out = os.path.join(args.work_dir, "fields", label.split()[0])
+        res = bc.run_scene(binary, bc.scene_path(rel), out, {"run.max_steps": 1}, threads=1)
+        runs.append((label, res))
+    union = set().union(*(state_fields(r)[2] for _, r in runs if r.ok))
+    rows = []
+    for label, res in runs:
+        if not res.ok:
+            rows.append([label, math.nan, math.nan, res.message])
+            continue
+        n, per_row, names = state_fields(res)
+        absent = sorted(union - names)
+        rows.append([label, n, per_row, ", ".join(absent) or "-"])
+        print(f"  fields {label}: {per_row:.0f} B per row", flush=True)
+    return rows
+
+
+def report(rows, shares, saves, fields=()) -> str:
     text = "## Throughput (particle-steps per second per core)\n\n"
     text += bc.table(["scene", "target N", "particles", "threads", "steps", "wall s",
                       "rate (steps)", "rate (wall)", "rate (cpu)", "par. eff.", "neighbours",
@@ -227,6 +270,11 @@ def report(rows, shares, saves) -> str:
     text += bc.table(["pair (on / off)", "particles", "steps on", "steps off", "wall on s",
                       "wall off s", "speed-up", "per-step speed-up", "cpu speed-up", "note"],
                      saves) + "\n"
+    if fields:
+        text += ("\n## State fields per scene (registered only for the materials that need "
+                 "them)\n\n")
+        text += bc.table(["scene", "rows (with ghosts)", "state B per row",
+                          "optional fields not registered"], fields) + "\n"
     return text
 
 
@@ -239,12 +287,13 @@ def main(argv=None) -> int:
     binary = bc.check_binary(args.binary)
     rows, shares = ([], []) if args.skip_throughput else throughput_runs(args, binary)
     saves = [] if args.skip_savings else savings_runs(args, binary)
-    text = report(rows, shares, saves)
+    fields = [] if args.skip_savings else field_runs(args, binary)
+    text = report(rows, shares, saves, fields)
     print("\n" + text)
     base = os.path.join(args.work_dir, "throughput")
     bc.write_text(base + ".md", text)
     bc.write_text(base + ".json", json.dumps({"throughput": rows, "stage_shares": shares,
-                                              "savings": saves}, indent=1, default=str))
+                                              "savings": saves, "fields": fields}, indent=1, default=str))
     print(f"wrote {base}.md, .json")
     return 0
 

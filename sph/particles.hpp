@@ -48,13 +48,15 @@ class Particles {
   std::size_t owned() const { return n_owned_; }  // particles [0, owned()) are not ghosts
   void set_owned(std::size_t n_owned) { n_owned_ = n_owned; }
 
-  // Resizes every field; new entries are zero.
+  // Resizes every field; new entries are zero. Growth reserves n plus kGrowthHeadroom, not
+  // what std::vector::resize would take (twice the old size): the ghost rows added to a full
+  // set of particles once doubled every field's capacity, ~190 B per particle of a 2D run.
   void resize(std::size_t n) {
     n_ = n;
     for (auto& f : reals_)
-      f.data.resize(n * f.components(), 0.0);
+      resize_field(f.data, n * f.components(), 0.0);
     for (auto& f : ints_)
-      f.data.resize(n * f.components(), 0);
+      resize_field(f.data, n * f.components(), std::int64_t{0});
     if (n_owned_ > n) n_owned_ = n;
   }
 
@@ -90,6 +92,12 @@ class Particles {
   }
 
  private:
+  static constexpr double kGrowthHeadroom = 1.0 / 16.0;  // ghosts come and go by a few rows
+  template <class T>
+  static void resize_field(std::vector<T>& data, std::size_t size, T zero) {
+    if (size > data.capacity()) data.reserve(size + std::size_t(double(size) * kGrowthHeadroom));
+    data.resize(size, zero);
+  }
   template <class T>
   Field<T>& add(std::deque<Field<T>>& list, const FieldDesc& desc) {
     if (auto* f = find(list, desc.name)) {
