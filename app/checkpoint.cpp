@@ -67,7 +67,8 @@ sph::Totals read_totals(hid_t g) {
 
 void write_checkpoint(const std::filesystem::path& path, const sph::Particles& particles,
                       const sph::Solver::Clock& clock, const DriverCounters& driver,
-                      const sph::Totals& totals_start, const CheckpointScene& scene) {
+                      const sph::Totals& totals_start, const CheckpointScene& scene,
+                      const sph::Solver::Carried& carried) {
   replace_atomically(path, [&](const std::filesystem::path& tmp) {
     h5::Handle file = h5::create_file(tmp.string());
     h5::write_attr(file, "sphimpact_checkpoint_version", kFormatVersion);
@@ -89,6 +90,11 @@ void write_checkpoint(const std::filesystem::path& path, const sph::Particles& p
     h5::write_attr(c, "steps", std::int64_t(clock.steps));
     h5::write_attr(c, "last_dt", clock.last_dt);
     h5::write_attr(c, "boundary_work", clock.boundary_work);
+    if (!carried.empty()) {
+      h5::Handle g = h5::create_group(file, "carried");
+      for (const auto& [name, data] : carried)
+        h5::write_doubles(g, name, data, "");
+    }
     h5::Handle d = h5::create_group(file, "driver");
     h5::write_attr(d, "next_output", std::int64_t(driver.next_output));
     h5::write_attr(d, "steps_written", std::int64_t(driver.steps_written));
@@ -139,6 +145,11 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     cp.clock.steps = long(h5::read_attr_int(c, "steps"));
     cp.clock.last_dt = h5::read_attr_double(c, "last_dt");
     cp.clock.boundary_work = h5::read_attr_double(c, "boundary_work");
+    if (H5Lexists(file, "carried", H5P_DEFAULT) > 0) {
+      h5::Handle g = h5::open_group(file, "carried");
+      for (const auto& name : h5::list_links(g))
+        cp.carried.emplace_back(name, h5::read_doubles(g, name));
+    }
     h5::Handle d = h5::open_group(file, "driver");
     cp.driver.next_output = long(h5::read_attr_int(d, "next_output"));
     cp.driver.steps_written = int(h5::read_attr_int(d, "steps_written"));

@@ -5,8 +5,9 @@
 //
 // Layout: /fields/<name> (flat n*components data; attributes components "a,b,c", unit,
 // output, integer), attributes n and n_owned on /fields; /clock, /driver and /totals_start
-// attributes; /scene/file, /scene/text, /scene/overrides (newline-separated),
-// /scene/materials_file string datasets. Written by write-temporary + fsync + rename.
+// attributes; /carried/<name> (flat doubles, only if the integrator carries any); /scene/file,
+// /scene/text, /scene/overrides (newline-separated), /scene/materials_file string datasets. Written
+// by write-temporary + fsync + rename.
 #pragma once
 
 #include <filesystem>
@@ -34,6 +35,7 @@ struct CheckpointScene {
 struct Checkpoint {
   sph::Particles particles;
   sph::Solver::Clock clock;
+  sph::Solver::Carried carried;  // /carried: the integrator's arrays (Solver::carried())
   DriverCounters driver;
   sph::Totals totals_start;
   CheckpointScene scene;
@@ -41,7 +43,8 @@ struct Checkpoint {
 
 void write_checkpoint(const std::filesystem::path& path, const sph::Particles& particles,
                       const sph::Solver::Clock& clock, const DriverCounters& driver,
-                      const sph::Totals& totals_start, const CheckpointScene& scene);
+                      const sph::Totals& totals_start, const CheckpointScene& scene,
+                      const sph::Solver::Carried& carried = {});
 
 // Throws InputError (naming the file) if it is missing or not a sphimpact checkpoint.
 Checkpoint read_checkpoint(const std::filesystem::path& path);

@@ -58,7 +58,8 @@ Prepared prepare(const RunOptions& o) {
   Scene scene = parse_scene(src);
   sph::Solver solver = [&] {
     try {
-      return sph::Solver::restore(scene.setup, std::move(cp.particles), cp.clock);
+      return sph::Solver::restore(scene.setup, std::move(cp.particles), cp.clock,
+                                  std::move(cp.carried));
     } catch (const InputError& e) {  // a field missing or malformed in the checkpoint
       throw InputError(o.restart, 0, "--restart",
                        "the checkpoint holds no state the solver can continue: " + e.message());
@@ -76,6 +77,9 @@ int run_scene(const RunOptions& o) {
   Prepared p = prepare(o);
   Scene& scene = p.scene;
   sph::Solver& solver = p.solver;
+  // Read-only access to the particles: the non-const one tells the solver that the caller may
+  // change them, which drops the rates a lagged-midpoint run carries to its next step.
+  const sph::Solver& view = p.solver;
   DriverCounters& counters = p.counters;
   const double wall_before = counters.wall_seconds;
   const long steps_before = solver.steps();
@@ -96,7 +100,7 @@ int run_scene(const RunOptions& o) {
   summary.scene = scene.name;
   summary.scene_file = scene.file;
   summary.geometry = geometry_name(scene.setup.geometry);
-  summary.particles = solver.particles().owned();
+  summary.particles = view.particles().owned();
   summary.end_time = scene.end_time;
   summary.threads = omp_get_max_threads();
   summary.start = p.totals_start;
@@ -118,8 +122,8 @@ int run_scene(const RunOptions& o) {
   auto write_checkpoint_now = [&] {
     counters.steps_written = output.steps_written();
     counters.wall_seconds = wall_before + wall_now();
-    write_checkpoint(out / "checkpoint.h5", solver.particles(), solver.clock(), counters,
-                     p.totals_start, cp_scene);
+    write_checkpoint(out / "checkpoint.h5", view.particles(), solver.clock(), counters,
+                     p.totals_start, cp_scene, solver.carried());
   };
 
   if (p.restarted) {
@@ -129,7 +133,7 @@ int run_scene(const RunOptions& o) {
   } else {
     log.event(
         fmt::format("start {} ({}), {} particles", scene.name, scene.file, summary.particles));
-    output.write(solver.particles(), solver.time());
+    output.write(view.particles(), solver.time());
     counters.next_output = 1;
     write_checkpoint_now();
   }
@@ -160,7 +164,7 @@ int run_scene(const RunOptions& o) {
       log.step(solver.steps(), solver.time(), r);
       progress.update(solver.time(), solver.steps(), r.dt, r.limiting.reason);
       if (solver.time() >= t_out - tol) {
-        output.write(solver.particles(), solver.time());
+        output.write(view.particles(), solver.time());
         ++counters.next_output;
         write_checkpoint_now();
         log.flush();
@@ -171,7 +175,7 @@ int run_scene(const RunOptions& o) {
     // The solver left the last good state in place: keep it, then report.
     progress.finish();
     log.event(std::string("run failed: ") + e.what());
-    output.write(solver.particles(), solver.time());
+    output.write(view.particles(), solver.time());
     write_checkpoint_now();
     log.flush();
     write_summary_now(std::string("failed: ") + e.what());
@@ -183,7 +187,7 @@ int run_scene(const RunOptions& o) {
   log.event(fmt::format("finished at t = {:.9e} s after {} steps", solver.time(), solver.steps()));
   // The last output coincides with end_time unless max_steps stopped the run early.
   if (output.steps_written() == 0 || solver.time() < scene.end_time - tol) {
-    output.write(solver.particles(), solver.time());
+    output.write(view.particles(), solver.time());
     write_checkpoint_now();
   }
   log.flush();

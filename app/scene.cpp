@@ -100,6 +100,9 @@ Spacing parse_numerics(sph::Numerics& n, const toml::value& v) {
   n.density = r.choice("density", {"continuity", "summation"}, "continuity") == "continuity"
                   ? sph::DensityMode::kContinuity
                   : sph::DensityMode::kSummation;
+  n.integrator = r.choice("integrator", {"midpoint", "lagged-midpoint"}, "midpoint") == "midpoint"
+                     ? sph::Integrator::kMidpoint
+                     : sph::Integrator::kLaggedMidpoint;
   n.adaptive_h = r.boolean("adaptive_h", n.adaptive_h);
   n.corrected_momentum = r.boolean("corrected_momentum", n.corrected_momentum);
   n.neighbour_skin =

@@ -47,12 +47,13 @@ Particles copy_on_threads(const Particles& p, bool parallel) {
 
 template <class G>
 GeometrySolver<G>::GeometrySolver(SolverSetup setup, Particles particles,
-                                  const Solver::Clock* restoring)
+                                  const Solver::Clock* restoring, const Solver::Carried* carried)
     : setup_(std::move(setup)), p_(std::move(particles)), kernel_(setup_.numerics.kernel, D) {
   check_and_register_fields();
   set_up_planes();
   if (restoring) {
     clock_ = *restoring;
+    if (carried && !carried->empty() && lagged()) restore_carried(*carried);
   } else {
     initialise_material_state();
   }
@@ -338,13 +339,11 @@ bool GeometrySolver<G>::in_contact(std::size_t i, const Plane<D>& pl, const View
 // Rates of one stage state
 
 template <class G>
-void GeometrySolver<G>::compute_rates(Rates& r) {
+void GeometrySolver<G>::compute_rates(Rates& r, const std::uint8_t* start_quiet) {
   if (rows_written_.size() != n_owned_) rows_written_.assign(n_owned_, 1);
   prepare_neighbours();
   r.written.swap(r.active);  // the rows the previous evaluation into r wrote
-  // The corrector's rates need the quiet flags of the start state, which the predictor's
-  // rates (rates_n_, always of the start state of the step) carry.
-  find_dormant(r, &r == &rates_h_ ? &rates_n_ : nullptr);
+  find_dormant(r, start_quiet);
   r.reset(n_owned_);
   sums(r);
   forces(r);
@@ -376,7 +375,19 @@ bool GeometrySolver<G>::dormancy_applies() const {
 // test measures them). A dormant particle still votes CFL with its unchanged sound speed;
 // ghost rows are quiet by their own (mirrored) fields. Summation density is excluded.
 template <class G>
-void GeometrySolver<G>::find_dormant(Rates& r, const Rates* start) {
+bool GeometrySolver<G>::quiet_row(const View& w, std::size_t j) const {
+  const double v_tol = kQuietFraction * w.cs[j];
+  const double s_tol = kQuietFraction * w.rho[j] * w.cs[j] * w.cs[j];
+  bool q = std::abs(w.p[j]) <= s_tol && (!w.dc || w.dc[j] == 0.0);
+  for (int k = 0; k < D && q; ++k)
+    q = std::abs(w.v[j * D + std::size_t(k)]) <= v_tol;
+  for (int k = 0; k < 6 && q && w.s; ++k)
+    q = std::abs(w.s[j * 6 + std::size_t(k)]) <= s_tol;
+  return q;
+}
+
+template <class G>
+void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) {
   r.quiet.assign(n_owned_, 0);
   r.dormant.assign(n_owned_, 0);
   r.active.clear();
@@ -395,14 +406,7 @@ void GeometrySolver<G>::find_dormant(Rates& r, const Rates* start) {
 #pragma omp parallel for schedule(dynamic, kRowChunk) if (n_rows >= kMinParallelParticles)
   for (std::size_t j = 0; j < n_rows; ++j) {
     if (j < n_owned_ && !rows_written_[j]) continue;  // the state, so the flag, is unchanged
-    const double v_tol = kQuietFraction * w.cs[j];
-    const double s_tol = kQuietFraction * w.rho[j] * w.cs[j] * w.cs[j];
-    bool q = std::abs(w.p[j]) <= s_tol && (!w.dc || w.dc[j] == 0.0);
-    for (int k = 0; k < D && q; ++k)
-      q = std::abs(w.v[j * D + std::size_t(k)]) <= v_tol;
-    for (int k = 0; k < 6 && q && w.s; ++k)
-      q = std::abs(w.s[j * 6 + std::size_t(k)]) <= s_tol;
-    quiet_rows_[j] = q;
+    quiet_rows_[j] = quiet_row(w, j);
   }
   // A candidate (quiet now and at the start) is dormant if no listed row is stirred. Either
   // each candidate reads its whole list (gather), or, as the lists of owned pairs are
@@ -415,7 +419,7 @@ void GeometrySolver<G>::find_dormant(Rates& r, const Rates* start) {
 #pragma omp parallel for schedule(static) reduction(+ : candidates) if (threads)
   for (std::size_t i = 0; i < n_owned_; ++i) {
     r.quiet[i] = quiet_rows_[i];
-    r.dormant[i] = quiet_rows_[i] && (!start || start->quiet[i]);
+    r.dormant[i] = quiet_rows_[i] && (!start_quiet || start_quiet[i]);
     candidates += r.dormant[i];
   }
   const std::size_t stirred =
@@ -944,9 +948,9 @@ void GeometrySolver<G>::material_update(const Particles& start, const Rates& r, 
 // start + tau * 0 (advance()).
 template <class G>
 void GeometrySolver<G>::keep_start_state(const Particles& start, const Rates& r) {
-  if (r.n_dormant == 0 || &r != &rates_h_) return;
+  if (r.n_dormant == 0 || !predictor_rows_) return;  // not the corrector
   std::vector<std::size_t> rows;
-  for (const std::uint32_t i : rates_n_.active)
+  for (const std::uint32_t i : *predictor_rows_)
     if (r.dormant[i]) rows.push_back(i);
   if (rows.empty()) return;
   static const char* const kLawOutputs[] = {"e", "p",           "cs", "T", "s",
@@ -1008,11 +1012,13 @@ template <class G>
 DtVote GeometrySolver<G>::next_dt() const {
   auto* self = const_cast<GeometrySolver*>(this);  // rates of the current state are a cache
   if (!rates_valid_) {
-    self->compute_rates(self->rates_n_);
+    // Lagged-midpoint without usable carried rates: the start state's, as the midpoint takes.
+    self->compute_rates(lagged() ? self->rates_h_ : self->rates_n_, nullptr);
     self->rates_valid_ = true;
+    self->rates_at_start_ = true;
   }
   DtVote best;
-  for (const auto& v : votes(rates_n_))
+  for (const auto& v : votes(lagged() ? rates_h_ : rates_n_))
     if (v.value < best.value) best = v;
   return best;
 }
@@ -1102,6 +1108,7 @@ void GeometrySolver<G>::list_changed_rows() {
 
 template <class G>
 StepReport GeometrySolver<G>::step(double dt_cap) {
+  if (lagged()) return step_lagged(dt_cap);
   const DtVote vote = next_dt();                    // also computes rates_n_
   const bool healthy_at_start = all_rows_healthy_;  // a rolled-back attempt may not keep it
   StepReport report;
@@ -1127,9 +1134,13 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
     std::string rejected;
     try {
       advance(start, rates_n_, 0.5 * dt, rates_n_.active);
-      compute_rates(rates_h_);
+      // The corrector's rates need the quiet flags of the start state, which the predictor's
+      // rates (rates_n_, always of the start state of the step) carry.
+      compute_rates(rates_h_, rates_n_.quiet.data());
       list_changed_rows();
+      predictor_rows_ = &rates_n_.active;
       advance(start, rates_h_, dt, changed_rows_);
+      predictor_rows_ = nullptr;
       StageTimer t(timers_, "health");
       health_check(rates_h_, changed_rows_);
       rejected = step_rejection(start, dt);
@@ -1137,6 +1148,7 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
         throw RunError(fmt::format("stage 'dt', step rejected {} times, last at dt = {} s: {}",
                                    report.rejections + 1, dt, rejected));
     } catch (...) {
+      predictor_rows_ = nullptr;
       roll_back(start);
       all_rows_healthy_ = healthy_at_start;
       rates_valid_ = false;
@@ -1174,6 +1186,174 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
   return report;
 }
 
+// Lagged-midpoint (numerics.integrator): one evaluation per step, at the half state predicted
+// from the previous step's half-step rates (geometry_solver.hpp). Everything else is as in
+// step(): dormant rows, the changed rows, the health check, the rejection and rollback.
+template <class G>
+void GeometrySolver<G>::list_start_quiet() {
+  if (!dormancy_applies()) return;  // find_dormant ignores the flags then
+  if (rates_at_start_) {
+    // The rates are of this state: their flags are the start state's. A copy, since the
+    // evaluation at the half state writes rates_h_.quiet while it reads these.
+    start_quiet_ = rates_h_.quiet;
+    return;
+  }
+  // Rows not written since the last evaluation hold the state it flagged; the others (the
+  // last step's changed rows) are tested again, as find_dormant would.
+  const View w = view();
+  const bool all = rows_written_.size() != n_owned_ || rates_h_.quiet.size() != n_owned_;
+  start_quiet_.resize(n_owned_);
+#pragma omp parallel for schedule(static) if (n_owned_ >= kMinParallelParticles)
+  for (std::size_t i = 0; i < n_owned_; ++i)
+    start_quiet_[i] = (all || rows_written_[i]) ? quiet_row(w, i) : rates_h_.quiet[i];
+}
+
+template <class G>
+StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
+  const DtVote vote = next_dt();  // the latest rates: of the last half state, or of this state
+  const bool healthy_at_start = all_rows_healthy_;
+  StepReport report;
+  report.limiting = vote;
+  if (dt_cap < 0.0)
+    report.limiting = {kForcedStepSign * dt_cap, "forced step"};
+  else if (dt_cap < vote.value)
+    report.limiting = {dt_cap, "caller's cap"};
+  double dt = report.limiting.value;
+  const Particles start = copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
+  const auto fail = [&] {
+    predictor_rows_ = nullptr;
+    roll_back(start);
+    all_rows_healthy_ = healthy_at_start;
+    rates_valid_ = false;  // rates_h_ now belong to an abandoned half state
+  };
+  for (;;) {
+    if (!(dt >= setup_.numerics.dt_min)) {
+      fail();
+      throw RunError(
+          fmt::format("stage 'dt', time step collapse: {} s below dt_min = {} s, set by "
+                      "{}",
+                      dt, setup_.numerics.dt_min, report.limiting.reason));
+    }
+    std::string rejected;
+    try {
+      if (!rates_valid_) {
+        // A rejected attempt's evaluation replaced the carried rates: start afresh from the
+        // rates of the start state (one more evaluation, rare).
+        compute_rates(rates_h_, nullptr);
+        rates_valid_ = rates_at_start_ = true;
+      }
+      list_start_quiet();
+      // After a restore the predictor comes before any evaluation: every row counts as written.
+      if (rows_written_.size() != n_owned_) rows_written_.assign(n_owned_, 1);
+      // The predictor writes the rows active in the rates it takes: a row dormant there has
+      // zero rates and its start state.
+      advance(start, rates_h_, 0.5 * dt, rates_h_.active);
+      compute_rates(rates_h_, start_quiet_.empty() ? nullptr : start_quiet_.data());
+      rates_at_start_ = false;
+      // rates_h_.written is now the active list the predictor took.
+      changed_rows_.clear();
+      std::set_union(rates_h_.written.begin(), rates_h_.written.end(), rates_h_.active.begin(),
+                     rates_h_.active.end(), std::back_inserter(changed_rows_));
+      predictor_rows_ = &rates_h_.written;
+      advance(start, rates_h_, dt, changed_rows_);
+      predictor_rows_ = nullptr;
+      StageTimer t(timers_, "health");
+      health_check(rates_h_, changed_rows_);
+      rejected = step_rejection(start, dt);
+      if (!rejected.empty() && report.rejections == kMaxStepRejections)
+        throw RunError(fmt::format("stage 'dt', step rejected {} times, last at dt = {} s: {}",
+                                   report.rejections + 1, dt, rejected));
+    } catch (...) {
+      fail();
+      throw;
+    }
+    if (rejected.empty()) break;
+    fail();
+    ++report.rejections;
+    report.limiting.reason +=
+        fmt::format("; step rejected at {:.4g} s: {}; reduced to {:.4g} s", dt, rejected, 0.5 * dt);
+    dt *= 0.5;
+  }
+  report.limiting.value = dt;
+  {
+    StageTimer t(timers_, "neighbours");
+    refresh_ghosts();
+  }
+  std::size_t isolated = 0;
+#pragma omp parallel for schedule(static) reduction(+ : isolated) if (n_owned_ >= \
+                                                                      kMinParallelParticles)
+  for (std::size_t i = 0; i < n_owned_; ++i)
+    isolated += nl_.count(i) == 0;
+  report.isolated = isolated;
+  double power = 0.0;
+  for (double bp : rates_h_.boundary_power)
+    power += bp;
+  clock_.boundary_work += dt * power;
+  clock_.time += dt;
+  clock_.steps += 1;
+  clock_.last_dt = dt;
+  rates_valid_ = true;  // rates_h_ drive the next step's predictor
+  report.dt = dt;
+  return report;
+}
+
+// The carried rates, by name; all the predictor and the votes read (dormant as 0 / 1), plus
+// balsara, which forces() reads for dormant rows too.
+template <class G>
+Solver::Carried GeometrySolver<G>::carried() const {
+  if (!lagged() || !rates_valid_ || rates_at_start_) return {};  // nothing carried
+  const Rates& r = rates_h_;
+  Solver::Carried out;
+  out.emplace_back("dxdt", r.dxdt);
+  out.emplace_back("dvdt", r.dvdt);
+  out.emplace_back("drhodt", r.drhodt);
+  out.emplace_back("dedt", r.dedt);
+  out.emplace_back("dhdt", r.dhdt);
+  out.emplace_back("grad_v", r.grad_v);
+  out.emplace_back("balsara", r.balsara);
+  out.emplace_back("dormant", std::vector<double>(r.dormant.begin(), r.dormant.end()));
+  return out;
+}
+
+template <class G>
+void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
+  Rates& r = rates_h_;
+  r.resize(n_owned_);
+  std::vector<double> dormant;
+  const auto take = [&](const std::string& name, std::vector<double>& into, std::size_t per) {
+    for (const auto& [n, data] : carried)
+      if (n == name) {
+        if (data.size() != per * n_owned_)
+          throw InputError("", 0, "carried/" + name,
+                           fmt::format("{} values for {} particles", data.size(), n_owned_));
+        into = data;
+        return;
+      }
+    throw InputError("", 0, "carried/" + name, "missing from the checkpoint");
+  };
+  take("dxdt", r.dxdt, D);
+  take("dvdt", r.dvdt, D);
+  take("drhodt", r.drhodt, 1);
+  take("dedt", r.dedt, 1);
+  take("dhdt", r.dhdt, 1);
+  take("grad_v", r.grad_v, Rates::kGradSize);
+  take("balsara", r.balsara, 1);
+  take("dormant", dormant, 1);
+  r.dormant.assign(n_owned_, 0);
+  r.quiet.assign(n_owned_, 0);  // not read: every row counts as written after a restore
+  r.active.clear();
+  r.n_dormant = 0;
+  for (std::size_t i = 0; i < n_owned_; ++i) {
+    r.dormant[i] = dormant[i] != 0.0;
+    if (r.dormant[i])
+      ++r.n_dormant;
+    else
+      r.active.push_back(std::uint32_t(i));
+  }
+  rates_valid_ = true;
+  rates_at_start_ = false;
+}
+
 template <class G>
 Totals GeometrySolver<G>::totals() const {
   Totals t;
@@ -1202,20 +1382,21 @@ template class GeometrySolver<Axisymmetric>;
 template class GeometrySolver<Cartesian3D>;
 
 std::unique_ptr<SolverCore> make_solver_core(SolverSetup setup, Particles particles,
-                                             const Solver::Clock* restoring) {
+                                             const Solver::Clock* restoring,
+                                             const Solver::Carried* carried) {
   switch (setup.geometry) {
     case Geometry::kLine1D:
       return std::make_unique<GeometrySolver<Line1D>>(std::move(setup), std::move(particles),
-                                                      restoring);
+                                                      restoring, carried);
     case Geometry::kPlane2D:
       return std::make_unique<GeometrySolver<PlaneStrain>>(std::move(setup), std::move(particles),
-                                                           restoring);
+                                                           restoring, carried);
     case Geometry::kAxisymmetric2D:
       return std::make_unique<GeometrySolver<Axisymmetric>>(std::move(setup), std::move(particles),
-                                                            restoring);
+                                                            restoring, carried);
     case Geometry::kCartesian3D:
       return std::make_unique<GeometrySolver<Cartesian3D>>(std::move(setup), std::move(particles),
-                                                           restoring);
+                                                           restoring, carried);
   }
   throw std::logic_error("unknown geometry");
 }

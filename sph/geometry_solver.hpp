@@ -13,6 +13,18 @@
 // Nothing is carried from one step to the next except the particle fields and the clock:
 // restoring from a checkpoint continues bit-identically.
 //
+// numerics.integrator = "lagged-midpoint": one rate evaluation per step,
+//   state_h  = state_n + dt/2 * rates_h(previous step), then material update over dt/2
+//   rates_h  = rates(state_h)                      [the one evaluation]
+//   state_n+1 = state_n + dt * rates_h, then material update over dt from state_n
+// i.e. the midpoint corrector with the half state predicted from the previous step's half-step
+// rates (second order: the predictor's error is O(dt^2), the corrector's O(dt^3) per step). The
+// votes use the latest rates (the previous half state's dvdt). The first step, and the step
+// after a rollback, a change of the particles by the caller or a restart without carried rates,
+// evaluate the start state first (the midpoint scheme's step). The carried rates (rates_h_) go
+// into the checkpoint (carried()), so a restart continues bit-identically. Stability: on
+// y' = lambda y the scheme is Adams-Bashforth 2 (docs/solver.md, Time step).
+//
 // Formulation (documented choices):
 //  - Gather: each particle sums over its own neighbours, no atomics, fixed summation order
 //    (neighbour lists sorted by index, pairs beyond the support skipped), so results do not
@@ -127,7 +139,8 @@ class GeometrySolver final : public SolverCore {
   using Vec = typename G::Vec;
   using Mat = typename G::Mat;
 
-  GeometrySolver(SolverSetup setup, Particles particles, const Solver::Clock* restoring);
+  GeometrySolver(SolverSetup setup, Particles particles, const Solver::Clock* restoring,
+                 const Solver::Carried* carried);
 
   StepReport step(double dt_cap) override;
   DtVote next_dt() const override;
@@ -143,6 +156,7 @@ class GeometrySolver final : public SolverCore {
   Totals totals() const override;
   std::map<std::string, double> stage_seconds() const override { return timers_; }
   Solver::Clock clock() const override { return clock_; }
+  Solver::Carried carried() const override;
 
  private:
   // Time derivatives of one stage state, per owned particle.
@@ -247,9 +261,12 @@ class GeometrySolver final : public SolverCore {
   void initialise_material_state();
 
   // The stages.
-  void compute_rates(Rates& r);
+  // start_quiet: as find_dormant's.
+  void compute_rates(Rates& r, const std::uint8_t* start_quiet);
   bool dormancy_applies() const;
-  void find_dormant(Rates& r, const Rates* start);
+  // start_quiet: the quiet flags of the step's start state (null: r is of the start state).
+  void find_dormant(Rates& r, const std::uint8_t* start_quiet);
+  bool quiet_row(const View& w, std::size_t j) const;
   void prepare_neighbours();
   void make_ghosts(double reach);
   void refresh_ghosts();
@@ -416,8 +433,20 @@ class GeometrySolver final : public SolverCore {
   std::vector<std::vector<std::size_t>> members_;  // owned particles of each material
   Solver::Clock clock_;
   std::map<std::string, double> timers_;
-  Rates rates_n_, rates_h_;
+  Rates rates_n_, rates_h_;  // lagged-midpoint: rates_h_ only (rates_n_ stays empty)
+  // Midpoint: rates_n_ belong to the present state. Lagged-midpoint: rates_h_ may drive the
+  // next predictor (of the last step's half state, or of the present state if rates_at_start_).
   bool rates_valid_ = false;
+  bool rates_at_start_ = false;
+  bool lagged() const { return setup_.numerics.integrator == Integrator::kLaggedMidpoint; }
+  // Lagged-midpoint: the quiet flags of the step's start state, which find_dormant needs for
+  // the evaluation at the half state (the midpoint scheme has them in rates_n_.quiet).
+  std::vector<std::uint8_t> start_quiet_;
+  void list_start_quiet();
+  // The corrector's material update: the rows the predictor wrote (keep_start_state).
+  const std::vector<std::uint32_t>* predictor_rows_ = nullptr;
+  void restore_carried(const Solver::Carried& carried);
+  StepReport step_lagged(double dt_cap);
   std::size_t n_owned_ = 0;
   unsigned needs_ = 0;
   // Per-row scratch of the force stage (ghosts included).

@@ -16,6 +16,12 @@ enum class KernelKind { kCubicSpline, kWendlandC2, kWendlandC4 };
 enum class DensityMode { kContinuity, kSummation };
 // Consistency order of the corrected velocity gradient (with kernel_gradient_correction).
 enum class GradientOrder { kLinear, kQuadratic };
+// Time integrator (GeometrySolver::step). kMidpoint: predictor-corrector with two rate
+// evaluations a step, the predictor from the rates of the start state. kLaggedMidpoint: the same
+// corrector (state_n+1 = state_n + dt rates(state_h)), with the half state predicted from the
+// previous step's half-step rates, so one evaluation a step; second order, but on an undamped
+// oscillator it is Adams-Bashforth 2 (docs/solver.md, Time step), less stable than the midpoint.
+enum class Integrator { kMidpoint, kLaggedMidpoint };
 
 struct Numerics {
   KernelKind kernel = KernelKind::kWendlandC2;
@@ -51,6 +57,7 @@ struct Numerics {
   double xsph = 0.0;  // XSPH epsilon; 0 switches it off
   bool kernel_gradient_correction = true;
   DensityMode density = DensityMode::kContinuity;
+  Integrator integrator = Integrator::kMidpoint;
   double neighbour_skin = 0.2;    // skin as a fraction of h; lists reused within skin/2
   double dt_max = 1e30;           // s
   double dt_min = 1e-15;          // s; a vote below this is a dt collapse and stops the run

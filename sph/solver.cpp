@@ -13,7 +13,7 @@ struct Solver::Impl {
 
 Solver::Solver(SolverSetup setup, Particles initial)
     : impl_(std::make_unique<Impl>(
-          Impl{make_solver_core(std::move(setup), std::move(initial), nullptr)})) {}
+          Impl{make_solver_core(std::move(setup), std::move(initial), nullptr, nullptr)})) {}
 Solver::Solver(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Solver::~Solver() = default;
 Solver::Solver(Solver&&) noexcept = default;
@@ -55,9 +55,13 @@ Solver::Clock Solver::clock() const {
   return impl_->core->clock();
 }
 
-Solver Solver::restore(SolverSetup setup, Particles state, Clock clock) {
-  return Solver(
-      std::make_unique<Impl>(Impl{make_solver_core(std::move(setup), std::move(state), &clock)}));
+Solver::Carried Solver::carried() const {
+  return impl_->core->carried();
+}
+
+Solver Solver::restore(SolverSetup setup, Particles state, Clock clock, Carried carried) {
+  return Solver(std::make_unique<Impl>(
+      Impl{make_solver_core(std::move(setup), std::move(state), &clock, &carried)}));
 }
 
 }  // namespace sphimpact::sph

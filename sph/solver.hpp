@@ -6,6 +6,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sph/particles.hpp"
 #include "sph/setup.hpp"
@@ -77,8 +79,14 @@ class Solver {
     double boundary_work = 0.0;
   };
   Clock clock() const;
-  // Rebuilds from checkpointed particles and clock; gives bit-identical continuation.
-  static Solver restore(SolverSetup setup, Particles state, Clock clock);
+  // For checkpoints: what the integrator carries from one step to the next besides the
+  // particles, as named per-particle arrays (numerics.integrator = "lagged-midpoint": the
+  // rates of the last step's half state); empty for the midpoint scheme.
+  using Carried = std::vector<std::pair<std::string, std::vector<double>>>;
+  Carried carried() const;
+  // Rebuilds from checkpointed particles, clock and carried arrays; gives bit-identical
+  // continuation. Without the carried arrays a lagged-midpoint run starts its scheme afresh.
+  static Solver restore(SolverSetup setup, Particles state, Clock clock, Carried carried = {});
 
  private:
   struct Impl;

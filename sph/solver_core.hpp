@@ -21,14 +21,17 @@ class SolverCore {
   virtual Totals totals() const = 0;
   virtual std::map<std::string, double> stage_seconds() const = 0;
   virtual Solver::Clock clock() const = 0;
+  virtual Solver::Carried carried() const = 0;
   // Owned particles that were dormant (skipped, see Numerics::dormant_particles) in the last
   // rate evaluation.
   virtual std::size_t dormant_particles() const = 0;
 };
 
 // restoring == nullptr: a new run (initial material state computed from rho and p).
-// Otherwise the particles are a checkpointed state continued from *restoring.
+// Otherwise the particles are a checkpointed state continued from *restoring, with the
+// integrator's carried arrays *carried (may be null or empty).
 std::unique_ptr<SolverCore> make_solver_core(SolverSetup setup, Particles particles,
-                                             const Solver::Clock* restoring);
+                                             const Solver::Clock* restoring,
+                                             const Solver::Carried* carried = nullptr);
 
 }  // namespace sphimpact::sph

@@ -71,7 +71,9 @@ TEST_CASE("checkpoint round trip is bit-exact", "[app][checkpoint]") {
                                    "name = \"x\"\n# \xc3\xa9 unicode\n",
                                    {"numerics.dx=1e-3", "bodies.0.rho=2"},
                                    ""};
-  app::write_checkpoint(dir / "checkpoint.h5", p, clock, counters, t0, scene);
+  const sph::Solver::Carried carried = {{"dormant", {1.0, 0.0}},
+                                        {"dvdt", {std::nextafter(0.1, 1.0), -3e-300}}};
+  app::write_checkpoint(dir / "checkpoint.h5", p, clock, counters, t0, scene, carried);
   CHECK_FALSE(std::filesystem::exists(dir / "checkpoint.h5.tmp"));
 
   const app::Checkpoint cp = app::read_checkpoint(dir / "checkpoint.h5");
@@ -87,6 +89,7 @@ TEST_CASE("checkpoint round trip is bit-exact", "[app][checkpoint]") {
     CHECK(g.desc.unit == f.desc.unit);
     CHECK(g.desc.output == f.desc.output);
   }
+  CHECK(cp.carried == carried);  // read back in name order, as written here
   CHECK(cp.clock.time == clock.time);
   CHECK(cp.clock.steps == clock.steps);
   CHECK(cp.clock.last_dt == clock.last_dt);
@@ -114,10 +117,12 @@ namespace {
 
 // Runs `scene` to `end` in one go and in two halves (stopped at the first output `end / 2`,
 // then --restart), and requires the final states to be bitwise identical.
-void check_restart_identity(const std::string& name, const std::string& scene, double end) {
+void check_restart_identity(const std::string& name, const std::string& scene, double end,
+                            const std::vector<std::string>& numerics = {}) {
   const auto dir = st::scratch_dir("restart_identity_" + name);
   constexpr int kThreads = 2;
-  const std::vector<std::string> schedule = {"run.output_interval=" + fmt_double(end / 2)};
+  std::vector<std::string> schedule = {"run.output_interval=" + fmt_double(end / 2)};
+  schedule.insert(schedule.end(), numerics.begin(), numerics.end());
   app::RunOptions full;
   full.scene_file = (st::source_dir() / scene).string();
   full.out_dir = dir / "full";
@@ -177,4 +182,8 @@ TEST_CASE("restart continues bit for bit like an uninterrupted run", "[app][chec
   // A 1D gas (two states, a wall) and an axisymmetric elastic body (stress deviator, axis).
   check_restart_identity("gas_1d", "tests/app/good_scenes/tiny_gas.toml", 0.01);
   check_restart_identity("rubber_rz", "tests/app/good_scenes/tiny_rz.toml", 4e-6);
+  // The lagged-midpoint integrator carries the last half step's rates through the checkpoint.
+  const std::vector<std::string> lagged = {"numerics.integrator=\"lagged-midpoint\""};
+  check_restart_identity("gas_1d_lagged", "tests/app/good_scenes/tiny_gas.toml", 0.01, lagged);
+  check_restart_identity("rubber_rz_lagged", "tests/app/good_scenes/tiny_rz.toml", 4e-6, lagged);
 }

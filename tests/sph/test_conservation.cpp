@@ -6,11 +6,14 @@
 //    RZ collision of test_rz_axis.cpp is the check for that;
 //  - kinetic + internal energy conserved to the time integrator's accuracy;
 //  - results bit-identical on 1 and 2 threads (gather formulation, fixed summation order);
-//  - restore() from a copy of the state and clock continues bit-identically.
+//  - restore() from a copy of the state and clock continues bit-identically;
+//  - the same for numerics.integrator = "lagged-midpoint" (one rate evaluation per step), whose
+//    restore needs the rates it carries (Solver::carried()).
 #include <omp.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <utility>
 
 #include "material/linear_elastic.hpp"
 #include "sph/solver.hpp"
@@ -61,9 +64,11 @@ sph::Particles colliding_blocks(sph::Geometry g, std::array<int, 3> n) {
 
 sph::SolverSetup setup(sph::Geometry g, bool corrected_momentum = false,
                        sph::GradientOrder order = sph::GradientOrder::kLinear,
-                       double hourglass_stiffness = 0.0) {
+                       double hourglass_stiffness = 0.0,
+                       sph::Integrator integrator = sph::Integrator::kMidpoint) {
   sph::SolverSetup s;
   s.geometry = g;
+  s.numerics.integrator = integrator;
   s.numerics.corrected_momentum = corrected_momentum;
   s.numerics.gradient_order = order;
   s.numerics.hourglass_stiffness = hourglass_stiffness;
@@ -98,8 +103,9 @@ struct Drift {
 Drift collide(sph::Geometry g, std::array<int, 3> n, double end_time, double cfl,
               bool corrected_momentum = false,
               sph::GradientOrder order = sph::GradientOrder::kLinear,
-              double hourglass_stiffness = 0.0) {
-  auto s = setup(g, corrected_momentum, order, hourglass_stiffness);
+              double hourglass_stiffness = 0.0,
+              sph::Integrator integrator = sph::Integrator::kMidpoint) {
+  auto s = setup(g, corrected_momentum, order, hourglass_stiffness, integrator);
   s.numerics.cfl = cfl;
   sph::Solver solver(s, colliding_blocks(g, n));
   const auto t0 = solver.totals();
@@ -113,8 +119,9 @@ Drift collide(sph::Geometry g, std::array<int, 3> n, double end_time, double cfl
                       t0.kinetic_energy - t0.internal_energy) /
                      t0.kinetic_energy;
   d.ke_fraction = t1.kinetic_energy / t0.kinetic_energy;
-  WARN("geometry " << int(g) << ", cfl " << cfl << ": relative momentum drift " << d.momentum[0]
-                   << ", " << d.momentum[1] << ", " << d.momentum[2] << "; energy drift "
+  WARN("geometry " << int(g) << ", integrator " << int(integrator) << ", cfl " << cfl << ", "
+                   << solver.steps() << " steps: relative momentum drift " << d.momentum[0] << ", "
+                   << d.momentum[1] << ", " << d.momentum[2] << "; energy drift "
                    << d.energy_over_ke << " of KE; KE fraction left " << d.ke_fraction);
   return d;
 }
@@ -124,8 +131,10 @@ constexpr double kImpactTime = 2e-6;
 
 void check_conservation(sph::Geometry g, std::array<int, 3> n, bool corrected_momentum = false,
                         sph::GradientOrder order = sph::GradientOrder::kLinear,
-                        double hourglass_stiffness = 0.0) {
-  const Drift d = collide(g, n, kImpactTime, 0.3, corrected_momentum, order, hourglass_stiffness);
+                        double hourglass_stiffness = 0.0,
+                        sph::Integrator integrator = sph::Integrator::kMidpoint) {
+  const Drift d =
+      collide(g, n, kImpactTime, 0.3, corrected_momentum, order, hourglass_stiffness, integrator);
   // Round-off: relative to sum m |v|, a few hundred ulps over the run.
   for (double m : d.momentum)
     CHECK(std::abs(m) < 1e-13);
@@ -217,4 +226,84 @@ TEST_CASE("restore() continues bit-identically", "[conservation][restart]") {
     CHECK(restored.steps() == solver.steps());
     CHECK(bit_identical(solver.particles(), restored.particles()));
   }
+}
+
+// The lagged-midpoint integrator: the same pair terms, so momentum to round-off; energy to its
+// accuracy, with the midpoint's bound (0.5% of KE at CFL 0.3, chosen before the run).
+TEST_CASE("lagged-midpoint integrator: momentum to round-off and energy, all geometries",
+          "[conservation][integrator]") {
+  const auto lin = sph::GradientOrder::kLinear;
+  const auto lag = sph::Integrator::kLaggedMidpoint;
+  check_conservation(sph::Geometry::kLine1D, {40, 1, 1}, false, lin, 0.0, lag);
+  check_conservation(sph::Geometry::kPlane2D, {20, 15, 1}, false, lin, 0.0, lag);
+  check_conservation(sph::Geometry::kAxisymmetric2D, {10, 15, 1}, false, lin, 0.0, lag);
+  check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, false, lin, 0.0, lag);
+}
+
+TEST_CASE("lagged-midpoint integrator: energy error is second order in the time step",
+          "[conservation][integrator]") {
+  const auto lin = sph::GradientOrder::kLinear;
+  const auto lag = sph::Integrator::kLaggedMidpoint;
+  const double e1 =
+      collide(sph::Geometry::kPlane2D, {20, 15, 1}, kImpactTime, 0.3, false, lin, 0.0, lag)
+          .energy_over_ke;
+  const double e2 =
+      collide(sph::Geometry::kPlane2D, {20, 15, 1}, kImpactTime, 0.15, false, lin, 0.0, lag)
+          .energy_over_ke;
+  CHECK(std::abs(e2) < std::abs(e1) / 3.0);
+}
+
+// The scheme carries the last half step's rates: restore() with them continues bit for bit;
+// without them it starts its scheme afresh, and the result differs (so they are needed).
+TEST_CASE("lagged-midpoint integrator: restore() with the carried rates continues bit-identically",
+          "[conservation][restart][integrator]") {
+  const auto lin = sph::GradientOrder::kLinear;
+  const auto lag = sph::Integrator::kLaggedMidpoint;
+  for (auto g : {sph::Geometry::kPlane2D, sph::Geometry::kAxisymmetric2D}) {
+    const auto s = setup(g, false, lin, 0.0, lag);
+    sph::Solver solver(s, colliding_blocks(g, {16, 12, 1}));
+    run(solver, 15);
+    const sph::Particles state = std::as_const(solver).particles();
+    const auto clock = solver.clock();
+    const auto carried = solver.carried();
+    REQUIRE(!carried.empty());
+    run(solver, 15);
+    auto restored = sph::Solver::restore(s, state, clock, carried);
+    run(restored, 15);
+    CHECK(restored.time() == solver.time());
+    CHECK(restored.steps() == solver.steps());
+    CHECK(bit_identical(std::as_const(solver).particles(), std::as_const(restored).particles()));
+    auto afresh = sph::Solver::restore(s, state, clock);
+    run(afresh, 15);
+    CHECK_FALSE(
+        bit_identical(std::as_const(solver).particles(), std::as_const(afresh).particles()));
+  }
+}
+
+// Not run in CI: the energy drift of the two integrators against the CFL number for the
+// colliding blocks, default numerics and the stiffer options (docs/solver.md, Time step).
+TEST_CASE("integrators: energy drift against CFL", "[.][integrator-scan]") {
+  const auto lin = sph::GradientOrder::kLinear, quad = sph::GradientOrder::kQuadratic;
+  struct Case {
+    const char* name;
+    sph::Geometry g;
+    std::array<int, 3> n;
+    bool corrected;
+    sph::GradientOrder order;
+    double hourglass;
+  };
+  const Case cases[] = {
+      {"2D default", sph::Geometry::kPlane2D, {20, 15, 1}, false, lin, 0.0},
+      {"3D default", sph::Geometry::kCartesian3D, {8, 8, 8}, false, lin, 0.0},
+      {"3D quadratic", sph::Geometry::kCartesian3D, {8, 8, 8}, true, quad, 0.0},
+      {"RZ hourglass", sph::Geometry::kAxisymmetric2D, {10, 15, 1}, true, quad, 1.0},
+      {"3D hourglass", sph::Geometry::kCartesian3D, {8, 8, 8}, true, quad, 1.0}};
+  for (const Case& c : cases)
+    for (double cfl : {0.05, 0.1, 0.15, 0.2, 0.3, 0.4})
+      for (auto integrator : {sph::Integrator::kMidpoint, sph::Integrator::kLaggedMidpoint}) {
+        const Drift d =
+            collide(c.g, c.n, kImpactTime, cfl, c.corrected, c.order, c.hourglass, integrator);
+        WARN(c.name << " | cfl " << cfl << " | integrator " << int(integrator) << " | energy "
+                    << d.energy_over_ke);
+      }
 }
