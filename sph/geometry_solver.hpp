@@ -478,7 +478,9 @@ class GeometrySolver final : public SolverCore {
   // signal speed rose by kMaxCflOvershoot within the step; a step forced past the CFL limit
   // (Solver::step_forced) is caught by the same test.
   // dt may exceed the CFL vote of the end state by this factor: cfl = 0.3 keeps a margin of
-  // about 2 to the midpoint scheme's limit, so 1.5 is still stable, 2 is not trusted.
+  // about 2 to the midpoint scheme's limit, so 1.5 is still stable, 2 is not trusted. The
+  // lagged-midpoint scheme's limit is about half the midpoint's on weakly damped modes
+  // (docs/solver.md), so this test does not protect it: its growth is slow, not a jump in a step.
   static constexpr double kMaxCflOvershoot = 1.5;
   // |rho_n+1 / rho_n - 1| per step: a shock spreads over 3-4 particles, so even a 5 km/s
   // impact compresses a particle by a few percent per CFL step; 10% means the step outran it.
