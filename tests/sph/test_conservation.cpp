@@ -307,3 +307,21 @@ TEST_CASE("integrators: energy drift against CFL", "[.][integrator-scan]") {
                     << d.energy_over_ke);
       }
 }
+
+TEST_CASE("lagged-midpoint integrator: bit-identical on 1 and 2 threads",
+          "[conservation][threads][integrator]") {
+  const auto g = sph::Geometry::kPlane2D;
+  const auto initial = colliding_blocks(g, {40, 30, 1});  // 2400 particles: loops go parallel
+  const auto s =
+      setup(g, false, sph::GradientOrder::kLinear, 0.0, sph::Integrator::kLaggedMidpoint);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  sph::Solver one(s, initial);
+  run(one, 20);
+  omp_set_num_threads(2);
+  sph::Solver two(s, initial);
+  run(two, 20);
+  omp_set_num_threads(saved);
+  CHECK(one.time() == two.time());
+  CHECK(bit_identical(std::as_const(one).particles(), std::as_const(two).particles()));
+}
