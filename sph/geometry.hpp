@@ -26,6 +26,7 @@
 #include <numbers>
 
 #include "material/point_state.hpp"
+#include "sph/kernels.hpp"
 #include "sph/setup.hpp"
 
 namespace sphimpact::sph {
@@ -122,6 +123,30 @@ struct GeometryTraits {
       const Vec own = si * g;
       return {own, scale * (own + sj * g)};
     }
+  }
+  // pair_stress with one gradient for a pair that lies off the axis (RZ; both particles beyond
+  // kOwnOnlyReaches reaches of it, where axial_own_weight_share is 1 and the midpoint part 0): the
+  // own weights only, by the same operations on the terms that remain, so the same bits. Why:
+  // the weight share is ~15 instructions per pair, and most pairs of an RZ scene are off the axis.
+  static PairStress pair_stress_off_axis(double scale, const Mat& si, const Mat& sj, const Vec& g,
+                                         const Vec& xi, const Vec& xj) {
+    if constexpr (axisymmetric) {
+      constexpr double two_pi = 2.0 * std::numbers::pi;
+      const double wi = two_pi * xi[0], wj = two_pi * xj[0];
+      const Vec a = si * g, b = sj * g;  // evaluated first: Eigen would fold wi into si
+      const Vec own = wi * a;
+      return {own, scale * (own + wj * b)};
+    } else {
+      return pair_stress(scale, si, sj, g, xi, xj, 0.0);
+    }
+  }
+  // The radius beyond which every pair of a row is off the axis (pair_stress_off_axis), for
+  // smoothing lengths up to h_max: a neighbour is within kKernelSupport h_ij <= kKernelSupport
+  // h_max of the row, and the nearer particle must be kOwnOnlyReaches kernel reaches from the
+  // axis; 1% more, so that no rounding of the share's formula can leave it below 1 there.
+  static double off_axis_radius(double h_max) {
+    constexpr double kMargin = 1.01;
+    return kMargin * (kOwnOnlyReaches + 1.0) * kKernelSupport * h_max;
   }
   // RZ axial row: the share of the own weights 2 pi |r| against the midpoint weight in a pair
   // of particles at radii ri, rj (signed; a ghost across the axis has r < 0) whose kernel

@@ -696,32 +696,36 @@ void GeometrySolver<G>::forces(Rates& r) {
   const bool several_bodies =
       std::any_of(w.body, w.body + n_rows, [&](std::int64_t b) { return b != w.body[0]; });
 
-  const ForceTerms terms{art_stress,     corrected,       quadratic,    switched_viscosity,
-                         several_bodies, stiff_hourglass, inv_shape_dp, n_whole};
-  // Plain: none of the rare terms (corrected gradients, artificial stress, contact, hourglass
-  // control), the common case of a scene with one body; that instantiation has no test for them
-  // per pair.
+  const ForceTerms terms{art_stress,         corrected,      quadratic,
+                         switched_viscosity, several_bodies, stiff_hourglass,
+                         inv_shape_dp,       n_whole,        G::off_axis_radius(h_max())};
+  // The instantiation without tests for the terms the stage does not have (ForcePath).
   const bool plain = !corrected && !art_stress && !several_bodies && !stiff_hourglass;
+  const bool tensile_contact = !corrected && !stiff_hourglass;
   with_kernel_profile<D>(num.kernel, [&](auto profile) {
     using K = decltype(profile);
     if (plain)
-      force_rows<K, true>(r, w, terms);
+      force_rows<K, ForcePath::kPlain>(r, w, terms);
+    else if (tensile_contact)
+      force_rows<K, ForcePath::kTensileContact>(r, w, terms);
     else
-      force_rows<K, false>(r, w, terms);
+      force_rows<K, ForcePath::kFull>(r, w, terms);
   });
 }
 
-// The pair loop of forces() for the active rows, with kernel profile K; Plain: the rare terms
-// are off (ForceTerms' flags for them are false).
+// The pair loop of forces() for the active rows, with kernel profile K; Path: the rare terms
+// the stage may have (ForceTerms' flags for the others are false).
 template <class G>
-template <class K, bool Plain>
+template <class K, typename GeometrySolver<G>::ForcePath Path>
 void GeometrySolver<G>::force_rows(Rates& r, const View& w, const ForceTerms& terms) {
   const auto& num = setup_.numerics;
-  const bool art_stress = !Plain && terms.art_stress, corrected = !Plain && terms.corrected;
-  const bool quadratic = !Plain && terms.quadratic;
+  constexpr bool kTensileContact = Path != ForcePath::kPlain;
+  constexpr bool kFull = Path == ForcePath::kFull;
+  const bool art_stress = kTensileContact && terms.art_stress;
+  const bool corrected = kFull && terms.corrected, quadratic = kFull && terms.quadratic;
   const bool switched_viscosity = terms.switched_viscosity;
-  const bool several_bodies = !Plain && terms.several_bodies;
-  const bool stiff_hourglass = !Plain && terms.stiff_hourglass;
+  const bool several_bodies = kTensileContact && terms.several_bodies;
+  const bool stiff_hourglass = kFull && terms.stiff_hourglass;
   const double inv_shape_dp = terms.inv_shape_dp;
   const int n_whole = terms.n_whole;
   const std::size_t n_active = r.active.size();
@@ -734,6 +738,9 @@ void GeometrySolver<G>::force_rows(Rates& r, const View& w, const ForceTerms& te
     // Row i's values, read once (the stores to the rates could alias them).
     const double inv_eta_i = inv_eta_[i], cs_i = w.cs[i], rho_i = w.rho[i];
     const double balsara_i = switched_viscosity ? balsara_rows_[i] : 1.0;
+    const bool tensile_i = art_stress && tensile_rows_[i];
+    const std::int64_t body_i = w.body[i];
+    const bool off_axis = G::axisymmetric && xi[0] >= terms.off_axis_radius;
     Vec a = Vec::Zero(), a_ghost = Vec::Zero();
     double de = 0.0, de_ghost = 0.0;
     PairWalk<K> pairs(*this, i, xi, hi, w);
@@ -758,6 +765,8 @@ void GeometrySolver<G>::force_rows(Rates& r, const View& w, const ForceTerms& te
           if (quadratic_[j].valid) gj = -quadratic_weight(quadratic_[j], xij, wk);
         }
         stress = G::pair_stress(mj_eta, Si, stress_[j], gi, gj, xi, xj, reach);
+      } else if (off_axis) {
+        stress = G::pair_stress_off_axis(mj_eta, Si, stress_[j], grad, xi, xj);
       } else {
         stress = G::pair_stress(mj_eta, Si, stress_[j], grad, xi, xj, reach);
       }
@@ -777,7 +786,7 @@ void GeometrySolver<G>::force_rows(Rates& r, const View& w, const ForceTerms& te
       }
       // Artificial stress, weighted by (W(r)/W(dp))^n (capped); a pair of two rows without it
       // adds zero.
-      if (art_stress && (tensile_rows_[i] || tensile_rows_[j])) {
+      if (art_stress && (tensile_i || tensile_rows_[j])) {
         const double f = artificial_stress_weight(shape_within<K>(pair.q()) * inv_shape_dp, n_whole,
                                                   num.artificial_stress_n, num.artificial_stress);
         const Vec fa = (w.m[j] * f) * ((planar_art_stress_[i] + planar_art_stress_[j]) * grad);
@@ -799,7 +808,7 @@ void GeometrySolver<G>::force_rows(Rates& r, const View& w, const ForceTerms& te
         dde -= 0.5 * vij.dot(fh);
       }
       // Contact between bodies (sph/contact.hpp): repulsion of close pairs of different bodies.
-      if (several_bodies && w.body[i] != w.body[j]) {
+      if (several_bodies && w.body[j] != body_i) {
         const double g =
             contact_factor(pair.r(), hij / num.h_over_dx, w.p[i], w.p[j], K::W(0.0, hij));
         if (g != 0.0) {

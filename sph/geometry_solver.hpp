@@ -385,10 +385,15 @@ class GeometrySolver final : public SolverCore {
   // What the force loop adds besides the stress and viscosity terms, decided once per stage.
   struct ForceTerms {
     bool art_stress, corrected, quadratic, switched_viscosity, several_bodies, stiff_hourglass;
-    double inv_shape_dp;  // 1 / shape(dx / h): the artificial stress weight's reference
-    int n_whole;          // whole_exponent(artificial_stress_n)
+    double inv_shape_dp;     // 1 / shape(dx / h): the artificial stress weight's reference
+    int n_whole;             // whole_exponent(artificial_stress_n)
+    double off_axis_radius;  // RZ: rows beyond it have all pairs off the axis (geometry.hpp)
   };
-  template <class K, bool Plain>
+  // Which rare terms a force loop instantiation tests for per pair, chosen once per stage:
+  // none (kPlain: one body, no artificial stress, no corrected gradients or hourglass control),
+  // the artificial stress and contact only (kTensileContact: the brittle impact scenes), or all.
+  enum class ForcePath { kPlain, kTensileContact, kFull };
+  template <class K, ForcePath Path>
   void force_rows(Rates& r, const View& w, const ForceTerms& terms);
   void density_by_summation();
   void advance(const Particles& start, const Rates& r, double tau,

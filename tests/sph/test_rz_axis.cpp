@@ -15,9 +15,12 @@
 //    weight of the axial row, sph/geometry.hpp pair_stress: -1.5% on the axis row).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
+#include <random>
 
 #include "material/linear_elastic.hpp"
 #include "sph/fields.hpp"
+#include "sph/geometry.hpp"
 #include "sph/solver.hpp"
 #include "tests/support/sph_fixtures.hpp"
 
@@ -124,4 +127,35 @@ TEST_CASE("RZ axial momentum to round-off in a collision not symmetric in z", "[
                              << target_momentum / scale);
   CHECK(std::abs(drift) < 1e-12);
   CHECK(target_momentum / scale > 0.2);
+}
+
+// The RZ force loop takes the own weights only (pair_stress_off_axis) for rows beyond
+// off_axis_radius: that must be the general pair stress bit for bit, also for rows right at the
+// radius and neighbours anywhere in their support, with any smoothing lengths up to h_max.
+TEST_CASE("RZ pair stress off the axis is the general pair stress bit for bit", "[rz-axis]") {
+  using G = sph::Axisymmetric;
+  constexpr double kHMax = 1.3e-3;
+  std::mt19937_64 rng(20261220);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), sym(-1.0, 1.0);
+  const double r0 = G::off_axis_radius(kHMax);  // every other row right at the radius
+  for (int n = 0; n < 20000; ++n) {
+    const double hi = kHMax * (0.5 + 0.5 * unit(rng)), hj = kHMax * (0.5 + 0.5 * unit(rng));
+    const double hij = 0.5 * (hi + hj), reach = sph::kKernelSupport * hij;
+    const G::Vec xi(r0 * (1.0 + 0.01 * unit(rng) * (n % 2)), sym(rng));
+    const double angle = 2.0 * std::numbers::pi * unit(rng), dist = reach * unit(rng);
+    const G::Vec xj = xi + dist * G::Vec(std::cos(angle), std::sin(angle));
+    G::Mat si, sj;
+    si << sym(rng), sym(rng), 0.0, sym(rng);
+    sj << sym(rng), sym(rng), 0.0, sym(rng);
+    si(1, 0) = si(0, 1);
+    sj(1, 0) = sj(0, 1);
+    const G::Vec grad = (xi - xj) * sym(rng);
+    const double scale = unit(rng);
+    const auto general = G::pair_stress(scale, 1e9 * si, 1e9 * sj, grad, xi, xj, reach);
+    const auto off = G::pair_stress_off_axis(scale, 1e9 * si, 1e9 * sj, grad, xi, xj);
+    for (int d = 0; d < 2; ++d) {
+      REQUIRE(off.own[d] == general.own[d]);
+      REQUIRE(off.force[d] == general.force[d]);
+    }
+  }
 }
