@@ -18,23 +18,39 @@ bool finite(double v) {
   return std::isfinite(v);
 }
 
-// What `Particles copy = p` gives, with the fields' vectors copied on the threads, a field per
-// thread at a time: the start-of-step copy was the largest serial part of a 2-thread step
-// (~170 of ~290 serial instructions per particle-step at 1e5 in RZ).
+// Fields no stage of a step writes: the start-of-step copy leaves them out (40 B per particle,
+// 4% of the 2D peak memory), roll_back() has nothing of them to restore.
+bool constant_in_a_step(const FieldDesc& d) {
+  static constexpr std::string_view kConstant[] = {"mass", "material", "body",
+                                                   "id",   "kind",     "reference_position"};
+  return std::find(std::begin(kConstant), std::end(kConstant), d.name) != std::end(kConstant);
+}
+
+// What `Particles copy = p` gives for the fields a step writes, with the fields' vectors copied
+// on the threads, a field per thread at a time: the start-of-step copy was the largest serial
+// part of a 2-thread step (~170 of ~290 serial instructions per particle-step at 1e5 in RZ).
 Particles copy_on_threads(const Particles& p, bool parallel) {
   Particles out;
+  std::vector<const std::vector<double>*> reals;
+  std::vector<const std::vector<std::int64_t>*> ints;
   for (const auto& f : p.real_fields())
-    out.add_real(f.desc);  // empty: out has no particles yet
+    if (!constant_in_a_step(f.desc)) {
+      out.add_real(f.desc);  // empty: out has no particles yet
+      reals.push_back(&f.data);
+    }
   for (const auto& f : p.int_fields())
-    out.add_int(f.desc);
-  const std::size_t n_real = p.real_fields().size();
-  const std::size_t n_fields = n_real + p.int_fields().size();
+    if (!constant_in_a_step(f.desc)) {
+      out.add_int(f.desc);
+      ints.push_back(&f.data);
+    }
+  const std::size_t n_real = reals.size();
+  const std::size_t n_fields = n_real + ints.size();
 #pragma omp parallel for schedule(dynamic, 1) if (parallel)
   for (std::size_t k = 0; k < n_fields; ++k) {
     if (k < n_real)
-      out.real_fields()[k].data = p.real_fields()[k].data;
+      out.real_fields()[k].data = *reals[k];
     else
-      out.int_fields()[k - n_real].data = p.int_fields()[k - n_real].data;
+      out.int_fields()[k - n_real].data = *ints[k - n_real];
   }
   out.resize(p.size());  // the count only: every field has its size already
   out.set_owned(p.owned());
@@ -49,6 +65,10 @@ template <class G>
 GeometrySolver<G>::GeometrySolver(SolverSetup setup, Particles particles,
                                   const Solver::Clock* restoring, const Solver::Carried* carried)
     : setup_(std::move(setup)), p_(std::move(particles)), kernel_(setup_.numerics.kernel, D) {
+  for (Rates* r : {&rates_n_, &rates_h_}) {
+    r->with_dhdt = setup_.numerics.adaptive_h;
+    r->with_balsara = setup_.numerics.balsara || setup_.numerics.viscosity_compression_switch;
+  }
   check_and_register_fields();
   set_up_planes();
   if (restoring) {
@@ -892,7 +912,7 @@ void GeometrySolver<G>::advance(const Particles& start, const Rates& r, double t
       }
       if (continuity) w.rho[i] = rho0[i] + tau * r.drhodt[i];
       w.e[i] = e0[i] + tau * r.dedt[i];
-      w.h[i] = h0[i] + tau * r.dhdt[i];
+      if (r.with_dhdt) w.h[i] = h0[i] + tau * r.dhdt[i];
     }
   }
   if (setup_.numerics.density == DensityMode::kSummation) density_by_summation();
@@ -1344,9 +1364,9 @@ void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
   take("dvdt", r.dvdt, D);
   take("drhodt", r.drhodt, 1);
   take("dedt", r.dedt, 1);
-  take("dhdt", r.dhdt, 1);
+  take("dhdt", r.dhdt, r.with_dhdt ? 1 : 0);
   take("grad_v", r.grad_v, Rates::kGradSize);
-  take("balsara", r.balsara, 1);
+  take("balsara", r.balsara, r.with_balsara ? 1 : 0);
   take("dormant", dormant, 1);
   r.dormant.assign(n_owned_, 0);
   r.quiet.assign(n_owned_, 0);  // not read: every row counts as written after a restore

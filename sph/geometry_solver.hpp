@@ -199,24 +199,28 @@ class GeometrySolver final : public SolverCore {
     // follows the active rows rather than all rows. Active rows are overwritten by sums() and
     // forces() (dhdt only with adaptive_h: zero otherwise; balsara only read when switched on).
     void reset(std::size_t n) {
-      if (dxdt.size() != n * D || balsara.size() != n) return resize(n);
+      if (dxdt.size() != n * D) return resize(n);
       for (const std::uint32_t i : written) {
         if (!dormant[i]) continue;
         std::fill_n(dxdt.begin() + std::ptrdiff_t(i * D), D, 0.0);
         std::fill_n(dvdt.begin() + std::ptrdiff_t(i * D), D, 0.0);
-        drhodt[i] = dedt[i] = dhdt[i] = boundary_power[i] = 0.0;
+        drhodt[i] = dedt[i] = boundary_power[i] = 0.0;
+        if (with_dhdt) dhdt[i] = 0.0;
         std::fill_n(grad_v.begin() + std::ptrdiff_t(i * kGradSize), kGradSize, 0.0);
       }
     }
+    // dhdt and balsara only where the numerics use them (8 B per particle and set each, of a 2D
+    // peak memory budget of 1 KB per particle): empty otherwise.
+    bool with_dhdt = true, with_balsara = true;
     void resize(std::size_t n) {
       dxdt.assign(n * D, 0.0);
       dvdt.assign(n * D, 0.0);
       drhodt.assign(n, 0.0);
       dedt.assign(n, 0.0);
-      dhdt.assign(n, 0.0);
+      dhdt.assign(with_dhdt ? n : 0, 0.0);
       boundary_power.assign(n, 0.0);
       grad_v.assign(n * kGradSize, 0.0);
-      balsara.assign(n, 1.0);
+      balsara.assign(with_balsara ? n : 0, 1.0);
     }
   };
 
@@ -531,9 +535,13 @@ class GeometrySolver final : public SolverCore {
     return {};
   }
 
-  // Puts the particles back to `start` (owned rows); neighbours and ghosts are rebuilt.
+  // Puts the particles back to `start` (owned rows); neighbours and ghosts are rebuilt. `start`
+  // holds the fields a step writes; the others are unchanged in the owned rows.
   void roll_back(const Particles& start) {
-    p_ = start;
+    for (const auto& f : start.real_fields())
+      p_.real(f.desc.name) = f.data;
+    for (const auto& f : start.int_fields())
+      p_.integer(f.desc.name) = f.data;
     rows_written_.clear();
     nl_.invalidate();
     ghost_source_.clear();
