@@ -48,7 +48,15 @@ import bench_common as bc  # noqa: E402
 GLASS = "setups/glass_block.toml"
 TAYLOR_3D = "setups/verification/taylor_bar_3d.toml"
 SIZES = (1e4, 1e5, 1e6)
-QUICK_SIZES = {"glass RZ": (1e4, 1e5), "taylor 3D": (1e4,)}
+# (label, scene, dimension, extra keys). The glass scene also with the one-evaluation
+# integrator (docs/solver.md: an option for damped set-ups such as this one; a step is then
+# one rate evaluation instead of two), at 1e5 only. Not the Taylor bar: at CFL 0.3 that
+# integrator is unstable on it.
+LAGGED = "glass RZ, lagged-midpoint"
+SCENES = (("glass RZ", GLASS, 2, {}), ("taylor 3D", TAYLOR_3D, 3, {}),
+          (LAGGED, GLASS, 2, {"numerics.integrator": "lagged-midpoint"}))
+FULL_SIZES = {LAGGED: (1e5,)}
+QUICK_SIZES = {"glass RZ": (1e4, 1e5), "taylor 3D": (1e4,), LAGGED: (1e4,)}
 THREADS = (1, 2)
 # The rate settles after a few steps (the neighbour lists are built on the first and then
 # reused within the skin); 1e6 particles take 10 to keep the full run within its budget.
@@ -119,19 +127,19 @@ def neighbours(res: bc.RunResult) -> float:
 def throughput_runs(args, binary) -> tuple[list[list], list[list]]:
     rows, shares = [], []
     steps = QUICK_STEPS if args.quick else STEPS
-    for label, rel, dim in (("glass RZ", GLASS, 2), ("taylor 3D", TAYLOR_3D, 3)):
+    for label, rel, dim, extra in SCENES:
         scene = bc.scene_path(rel)
         dx0 = scene_dx(scene)
         n0 = scene_particles(binary, scene)
-        for n in (QUICK_SIZES[label] if args.quick else SIZES):
+        for n in (QUICK_SIZES if args.quick else FULL_SIZES).get(label, SIZES):
             dx = dx0 * (n0 / n) ** (1.0 / dim)
             rate1 = math.nan
             for threads in THREADS:
-                out = os.path.join(args.work_dir, "throughput", label.replace(" ", "_"),
-                                   f"n{int(n)}_t{threads}")
+                folder = label.replace(",", "").replace(" ", "_")
+                out = os.path.join(args.work_dir, "throughput", folder, f"n{int(n)}_t{threads}")
                 n_steps = STEPS_AT_1E6 if n >= 1e6 else steps
                 sets = {"numerics.dx": dx, "run.max_steps": n_steps, "run.output_interval": 1.0,
-                        "numerics.dormant_particles": False}
+                        "numerics.dormant_particles": False, **extra}
                 res = bc.run_scene(binary, scene, out, sets, threads=threads,
                                    measure_memory=True)
                 if not res.ok:
