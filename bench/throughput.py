@@ -6,7 +6,8 @@ threads; then the savings of skipping what a scene does not need.
 
 Size: dx is scaled from the scene's own (dx = dx0 (N0 / N)^(1/D), N0 from `sphimpact check`).
 Each size runs run.max_steps steps (short: the rate settles after a few steps) with output only
-at the start and the end, and with dormant particles off: in the first steps the wave has
+at the start and the end, each case 3 times (1 at 1e6) with the fastest kept (the machine's
+clock wanders by 10-20% between minutes), and with dormant particles off: in the first steps the wave has
 reached only a few rows of the glass, and the dormant rows would be counted as particle-steps
 at almost no cost (at 1e5: 2.9e6 with them against 7.2e5 without). The rates are those of the
 full computation; what dormancy saves is its own row of the savings table. Reported per run:
@@ -61,6 +62,7 @@ THREADS = (1, 2)
 # The rate settles after a few steps (the neighbour lists are built on the first and then
 # reused within the skin); 1e6 particles take 10 to keep the full run within its budget.
 STEPS, QUICK_STEPS, STEPS_AT_1E6 = 20, 10, 10
+REPEATS, REPEATS_AT_1E6 = 3, 1  # runs per case, the fastest kept (best_of)
 # Savings: the glass run's first microseconds (the wave has crossed ~1/4 of the block by
 # 2 us) and its whole run; --quick uses the scene's dx and shorter windows.
 EARLY_TIME, QUICK_EARLY_TIME = 2e-6, 1e-6
@@ -124,6 +126,20 @@ def neighbours(res: bc.RunResult) -> float:
     return bc.neighbours_per_particle(run.positions(s), np.asarray(s["h"]))
 
 
+def best_of(repeats: int, binary, scene, out, sets, threads) -> bc.RunResult:
+    """The run with the shortest step time of `repeats` identical runs: the machine's clock
+    wanders by 10-20% from one minute to the next (2-3 s runs of the same case measured 2.64 to
+    3.25 s), and the fastest run is the one least disturbed."""
+    best = None
+    for _ in range(repeats):
+        res = bc.run_scene(binary, scene, out, sets, threads=threads, measure_memory=True)
+        if not res.ok:
+            return res
+        if best is None or res.step_seconds < best.step_seconds:
+            best = res
+    return best
+
+
 def throughput_runs(args, binary) -> tuple[list[list], list[list]]:
     rows, shares = [], []
     steps = QUICK_STEPS if args.quick else STEPS
@@ -140,8 +156,8 @@ def throughput_runs(args, binary) -> tuple[list[list], list[list]]:
                 n_steps = STEPS_AT_1E6 if n >= 1e6 else steps
                 sets = {"numerics.dx": dx, "run.max_steps": n_steps, "run.output_interval": 1.0,
                         "numerics.dormant_particles": False, **extra}
-                res = bc.run_scene(binary, scene, out, sets, threads=threads,
-                                   measure_memory=True)
+                res = best_of(REPEATS_AT_1E6 if n >= 1e6 else (1 if args.quick else REPEATS),
+                              binary, scene, out, sets, threads)
                 if not res.ok:
                     rows.append([label, int(n), res.particles, threads, res.steps, res.wall,
                                  math.nan, math.nan, math.nan, math.nan, math.nan, math.nan,
@@ -178,12 +194,16 @@ def max_position_difference(a: bc.RunResult, b: bc.RunResult) -> float:
     return float(np.max(np.linalg.norm(pa[ia] - pb[ib], axis=1)))
 
 
-def pair(args, binary, name, sets_common, a_sets, b_sets, compare=False):
+def pair(args, binary, name, sets_common, a_sets, b_sets, repeats=1):
+    """Runs a and b (each the fastest of `repeats`, by wall time)."""
     scene = bc.scene_path(GLASS)
     runs = []
     for tag, extra in (("a", a_sets), ("b", b_sets)):
         out = os.path.join(args.work_dir, "savings", name.replace(" ", "_"), tag)
-        runs.append(bc.run_scene(binary, scene, out, {**sets_common, **extra}, threads=1))
+        tries = [bc.run_scene(binary, scene, out, {**sets_common, **extra}, threads=1)
+                 for _ in range(repeats)]
+        ok = [r for r in tries if r.ok]
+        runs.append(min(ok, key=lambda r: r.wall) if ok else tries[-1])
     return runs
 
 
@@ -208,7 +228,7 @@ def savings_runs(args, binary) -> list[list]:
                            {"numerics.dx": early_dx, "run.end_time": early_t}),
                           ("dormant, whole run" + (" (5 us)" if args.quick else ""), whole)):
         a, b = pair(args, binary, label, common, {"numerics.dormant_particles": True},
-                    {"numerics.dormant_particles": False})
+                    {"numerics.dormant_particles": False}, repeats=1 if args.quick else 2)
         diff = max_position_difference(a, b) if a.ok and b.ok else math.nan
         rows.append(savings_row(label, a, b, f"max position difference {diff:.3e} m"))
         print(f"  {label}: {rows[-1][6]:.3g}x", flush=True)
