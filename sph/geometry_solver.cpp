@@ -1140,25 +1140,16 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
   if (lagged()) return step_lagged(dt_cap);
   const DtVote vote = next_dt();                    // also computes rates_n_
   const bool healthy_at_start = all_rows_healthy_;  // a rolled-back attempt may not keep it
-  StepReport report;
-  report.limiting = vote;
-  if (dt_cap < 0.0)
-    report.limiting = {kForcedStepSign * dt_cap, "forced step"};
-  else if (dt_cap < vote.value)
-    report.limiting = {dt_cap, "caller's cap"};
+  StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
-  // state_n, also the rollback copy. Not kept between steps: a kept copy would sit on top of
-  // the output buffers and raise the peak memory by ~200 B per particle (2D, measured).
+  // state_n (the fields a step writes), also the rollback copy.
   const Particles start = copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
   for (;;) {
     if (!(dt >= setup_.numerics.dt_min)) {
       roll_back(start);
       all_rows_healthy_ = healthy_at_start;
       rates_valid_ = false;
-      throw RunError(
-          fmt::format("stage 'dt', time step collapse: {} s below dt_min = {} s, set by "
-                      "{}",
-                      dt, setup_.numerics.dt_min, report.limiting.reason));
+      throw_if_collapsed(dt, report);
     }
     std::string rejected;
     try {
@@ -1191,6 +1182,31 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
         fmt::format("; step rejected at {:.4g} s: {}; reduced to {:.4g} s", dt, rejected, 0.5 * dt);
     dt *= 0.5;
   }
+  finish_step(report, dt);
+  rates_valid_ = false;  // rates_n_ belong to the start state: the next step evaluates anew
+  return report;
+}
+
+template <class G>
+StepReport GeometrySolver<G>::limited_by(const DtVote& vote, double dt_cap) const {
+  StepReport report;
+  report.limiting = vote;
+  if (dt_cap < 0.0)
+    report.limiting = {kForcedStepSign * dt_cap, "forced step"};
+  else if (dt_cap < vote.value)
+    report.limiting = {dt_cap, "caller's cap"};
+  return report;
+}
+
+template <class G>
+void GeometrySolver<G>::throw_if_collapsed(double dt, const StepReport& report) const {
+  if (dt >= setup_.numerics.dt_min) return;
+  throw RunError(fmt::format("stage 'dt', time step collapse: {} s below dt_min = {} s, set by {}",
+                             dt, setup_.numerics.dt_min, report.limiting.reason));
+}
+
+template <class G>
+void GeometrySolver<G>::finish_step(StepReport& report, double dt) {
   report.limiting.value = dt;
   {
     StageTimer t(timers_, "neighbours");
@@ -1210,9 +1226,7 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
   clock_.time += dt;
   clock_.steps += 1;
   clock_.last_dt = dt;
-  rates_valid_ = false;
   report.dt = dt;
-  return report;
 }
 
 // Lagged-midpoint (numerics.integrator): one evaluation per step, at the half state predicted
@@ -1241,12 +1255,7 @@ template <class G>
 StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
   const DtVote vote = next_dt();  // the latest rates: of the last half state, or of this state
   const bool healthy_at_start = all_rows_healthy_;
-  StepReport report;
-  report.limiting = vote;
-  if (dt_cap < 0.0)
-    report.limiting = {kForcedStepSign * dt_cap, "forced step"};
-  else if (dt_cap < vote.value)
-    report.limiting = {dt_cap, "caller's cap"};
+  StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
   const Particles start = copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
   const auto fail = [&] {
@@ -1258,10 +1267,7 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
   for (;;) {
     if (!(dt >= setup_.numerics.dt_min)) {
       fail();
-      throw RunError(
-          fmt::format("stage 'dt', time step collapse: {} s below dt_min = {} s, set by "
-                      "{}",
-                      dt, setup_.numerics.dt_min, report.limiting.reason));
+      throw_if_collapsed(dt, report);
     }
     std::string rejected;
     try {
@@ -1303,26 +1309,8 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
         fmt::format("; step rejected at {:.4g} s: {}; reduced to {:.4g} s", dt, rejected, 0.5 * dt);
     dt *= 0.5;
   }
-  report.limiting.value = dt;
-  {
-    StageTimer t(timers_, "neighbours");
-    refresh_ghosts();
-  }
-  std::size_t isolated = 0;
-#pragma omp parallel for schedule(static) reduction(+ : isolated) if (n_owned_ >= \
-                                                                      kMinParallelParticles)
-  for (std::size_t i = 0; i < n_owned_; ++i)
-    isolated += nl_.count(i) == 0;
-  report.isolated = isolated;
-  double power = 0.0;
-  for (double bp : rates_h_.boundary_power)
-    power += bp;
-  clock_.boundary_work += dt * power;
-  clock_.time += dt;
-  clock_.steps += 1;
-  clock_.last_dt = dt;
+  finish_step(report, dt);
   rates_valid_ = true;  // rates_h_ drive the next step's predictor
-  report.dt = dt;
   return report;
 }
 

@@ -456,6 +456,11 @@ class GeometrySolver final : public SolverCore {
   const std::vector<std::uint32_t>* predictor_rows_ = nullptr;
   void restore_carried(const Solver::Carried& carried);
   StepReport step_lagged(double dt_cap);
+  // Shared by step() and step_lagged(): the report with the limiting vote or the caller's cap;
+  // the dt_min check (throws; the caller has rolled back); the bookkeeping of an accepted step.
+  StepReport limited_by(const DtVote& vote, double dt_cap) const;
+  void throw_if_collapsed(double dt, const StepReport& report) const;
+  void finish_step(StepReport& report, double dt);
   std::size_t n_owned_ = 0;
   unsigned needs_ = 0;
   // Per-row scratch of the force stage (ghosts included).
