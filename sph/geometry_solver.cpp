@@ -1161,12 +1161,7 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
       predictor_rows_ = &rates_n_.active;
       advance(start, rates_h_, dt, changed_rows_);
       predictor_rows_ = nullptr;
-      StageTimer t(timers_, "health");
-      health_check(rates_h_, changed_rows_);
-      rejected = step_rejection(start, dt);
-      if (!rejected.empty() && report.rejections == kMaxStepRejections)
-        throw RunError(fmt::format("stage 'dt', step rejected {} times, last at dt = {} s: {}",
-                                   report.rejections + 1, dt, rejected));
+      rejected = checked_end_state(start, dt, report);
     } catch (...) {
       predictor_rows_ = nullptr;
       roll_back(start);
@@ -1185,6 +1180,18 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
   finish_step(report, dt);
   rates_valid_ = false;  // rates_n_ belong to the start state: the next step evaluates anew
   return report;
+}
+
+template <class G>
+std::string GeometrySolver<G>::checked_end_state(const Particles& start, double dt,
+                                                 const StepReport& report) {
+  StageTimer t(timers_, "health");
+  health_check(rates_h_, changed_rows_);
+  std::string rejected = step_rejection(start, dt);
+  if (!rejected.empty() && report.rejections == kMaxStepRejections)
+    throw RunError(fmt::format("stage 'dt', step rejected {} times, last at dt = {} s: {}",
+                               report.rejections + 1, dt, rejected));
+  return rejected;
 }
 
 template <class G>
@@ -1292,12 +1299,7 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
       predictor_rows_ = &rates_h_.written;
       advance(start, rates_h_, dt, changed_rows_);
       predictor_rows_ = nullptr;
-      StageTimer t(timers_, "health");
-      health_check(rates_h_, changed_rows_);
-      rejected = step_rejection(start, dt);
-      if (!rejected.empty() && report.rejections == kMaxStepRejections)
-        throw RunError(fmt::format("stage 'dt', step rejected {} times, last at dt = {} s: {}",
-                                   report.rejections + 1, dt, rejected));
+      rejected = checked_end_state(start, dt, report);
     } catch (...) {
       fail();
       throw;

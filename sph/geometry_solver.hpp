@@ -460,6 +460,9 @@ class GeometrySolver final : public SolverCore {
   // the dt_min check (throws; the caller has rolled back); the bookkeeping of an accepted step.
   StepReport limited_by(const DtVote& vote, double dt_cap) const;
   void throw_if_collapsed(double dt, const StepReport& report) const;
+  // The health check of the end state and the step-rejection test: why the step is rejected
+  // (empty when accepted); throws once the step was halved kMaxStepRejections times.
+  std::string checked_end_state(const Particles& start, double dt, const StepReport& report);
   void finish_step(StepReport& report, double dt);
   std::size_t n_owned_ = 0;
   unsigned needs_ = 0;
