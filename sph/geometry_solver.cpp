@@ -1129,9 +1129,9 @@ void GeometrySolver<G>::health_check(const Rates& r, const std::vector<std::uint
 // The union of the two stages' active lists (both ascending), serial: its cost follows the
 // active rows.
 template <class G>
-void GeometrySolver<G>::list_changed_rows() {
+void GeometrySolver<G>::list_changed_rows(const std::vector<std::uint32_t>& predictor_rows) {
   changed_rows_.clear();
-  std::set_union(rates_n_.active.begin(), rates_n_.active.end(), rates_h_.active.begin(),
+  std::set_union(predictor_rows.begin(), predictor_rows.end(), rates_h_.active.begin(),
                  rates_h_.active.end(), std::back_inserter(changed_rows_));
 }
 
@@ -1149,7 +1149,7 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
       roll_back(start);
       all_rows_healthy_ = healthy_at_start;
       rates_valid_ = false;
-      throw_if_collapsed(dt, report);
+      throw collapse_error(dt, report);
     }
     std::string rejected;
     try {
@@ -1157,7 +1157,7 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
       // The corrector's rates need the quiet flags of the start state, which the predictor's
       // rates (rates_n_, always of the start state of the step) carry.
       compute_rates(rates_h_, rates_n_.quiet.data());
-      list_changed_rows();
+      list_changed_rows(rates_n_.active);
       predictor_rows_ = &rates_n_.active;
       advance(start, rates_h_, dt, changed_rows_);
       predictor_rows_ = nullptr;
@@ -1206,10 +1206,9 @@ StepReport GeometrySolver<G>::limited_by(const DtVote& vote, double dt_cap) cons
 }
 
 template <class G>
-void GeometrySolver<G>::throw_if_collapsed(double dt, const StepReport& report) const {
-  if (dt >= setup_.numerics.dt_min) return;
-  throw RunError(fmt::format("stage 'dt', time step collapse: {} s below dt_min = {} s, set by {}",
-                             dt, setup_.numerics.dt_min, report.limiting.reason));
+RunError GeometrySolver<G>::collapse_error(double dt, const StepReport& report) const {
+  return RunError(fmt::format("stage 'dt', time step collapse: {} s below dt_min = {} s, set by {}",
+                              dt, setup_.numerics.dt_min, report.limiting.reason));
 }
 
 template <class G>
@@ -1274,7 +1273,7 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
   for (;;) {
     if (!(dt >= setup_.numerics.dt_min)) {
       fail();
-      throw_if_collapsed(dt, report);
+      throw collapse_error(dt, report);
     }
     std::string rejected;
     try {
@@ -1293,9 +1292,7 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
       compute_rates(rates_h_, start_quiet_.empty() ? nullptr : start_quiet_.data());
       rates_at_start_ = false;
       // rates_h_.written is now the active list the predictor took.
-      changed_rows_.clear();
-      std::set_union(rates_h_.written.begin(), rates_h_.written.end(), rates_h_.active.begin(),
-                     rates_h_.active.end(), std::back_inserter(changed_rows_));
+      list_changed_rows(rates_h_.written);
       predictor_rows_ = &rates_h_.written;
       advance(start, rates_h_, dt, changed_rows_);
       predictor_rows_ = nullptr;

@@ -10,8 +10,8 @@
 //   health check; on failure the particles are put back to state_n and RunError is thrown.
 // The material laws integrate the deviator themselves from the start-of-step state with the
 // strain rate and spin of the stage (material/point_state.hpp), so each stage calls them once.
-// Nothing is carried from one step to the next except the particle fields and the clock:
-// restoring from a checkpoint continues bit-identically.
+// Midpoint (the default): nothing is carried from one step to the next except the particle
+// fields and the clock, so restoring from a checkpoint continues bit-identically.
 //
 // numerics.integrator = "lagged-midpoint": one rate evaluation per step,
 //   state_h  = state_n + dt/2 * rates_h(previous step), then material update over dt/2
@@ -197,7 +197,7 @@ class GeometrySolver final : public SolverCore {
     // Zero rates for the dormant rows (after find_dormant): rows dormant before as well are
     // zero already, so only rows written before and dormant now are cleared, a cost that
     // follows the active rows rather than all rows. Active rows are overwritten by sums() and
-    // forces() (dhdt only with adaptive_h: zero otherwise; balsara only read when switched on).
+    // forces() (dhdt and balsara exist only where used: with_dhdt, with_balsara).
     void reset(std::size_t n) {
       if (dxdt.size() != n * D) return resize(n);
       for (const std::uint32_t i : written) {
@@ -422,9 +422,9 @@ class GeometrySolver final : public SolverCore {
   void material_update(const Particles& start, const Rates& r, double tau);
   void keep_start_state(const Particles& start, const Rates& r);
   void health_check(const Rates& r, const std::vector<std::uint32_t>& changed);
-  // The owned rows either evaluation of this step wrote (the union of the two active lists,
-  // ascending): every other row is dormant in both stages and keeps its start state.
-  void list_changed_rows();
+  // The owned rows either stage of this step wrote (the predictor's rows and the evaluation's
+  // active list, ascending): every other row is dormant in both and keeps its start state.
+  void list_changed_rows(const std::vector<std::uint32_t>& predictor_rows);
   std::vector<DtVote> votes(const Rates& r) const;
 
   double h_max() const;
@@ -457,9 +457,10 @@ class GeometrySolver final : public SolverCore {
   void restore_carried(const Solver::Carried& carried);
   StepReport step_lagged(double dt_cap);
   // Shared by step() and step_lagged(): the report with the limiting vote or the caller's cap;
-  // the dt_min check (throws; the caller has rolled back); the bookkeeping of an accepted step.
+  // the error of a dt below dt_min (thrown after the rollback); the bookkeeping of an accepted
+  // step.
   StepReport limited_by(const DtVote& vote, double dt_cap) const;
-  void throw_if_collapsed(double dt, const StepReport& report) const;
+  RunError collapse_error(double dt, const StepReport& report) const;
   // The health check of the end state and the step-rejection test: why the step is rejected
   // (empty when accepted); throws once the step was halved kMaxStepRejections times.
   std::string checked_end_state(const Particles& start, double dt, const StepReport& report);
