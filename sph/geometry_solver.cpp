@@ -26,6 +26,8 @@ bool constant_in_a_step(const FieldDesc& d) {
   return std::find(std::begin(kConstant), std::end(kConstant), d.name) != std::end(kConstant);
 }
 
+}  // namespace
+
 // What `Particles copy = p` gives for the fields a step writes, with the fields' vectors copied
 // on the threads, a field per thread at a time: the start-of-step copy was the largest serial
 // part of a 2-thread step (~170 of ~290 serial instructions per particle-step at 1e5 in RZ).
@@ -56,7 +58,6 @@ Particles copy_on_threads(const Particles& p, bool parallel) {
   out.set_owned(p.owned());
   return out;
 }
-}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Construction
@@ -69,11 +70,16 @@ GeometrySolver<G>::GeometrySolver(SolverSetup setup, Particles particles,
     r->with_dhdt = setup_.numerics.adaptive_h;
     r->with_balsara = setup_.numerics.balsara || setup_.numerics.viscosity_compression_switch;
   }
+  const auto& num = setup_.numerics;
+  if (leapfrog() && (num.dormant_particles || num.xsph > 0.0 || num.adaptive_h))
+    throw InputError("", 0, "numerics.integrator",
+                     "\"leapfrog\" needs dormant_particles = false, xsph = 0 and adaptive_h = "
+                     "false (sph/leapfrog.cpp)");
   check_and_register_fields();
   set_up_planes();
   if (restoring) {
     clock_ = *restoring;
-    if (carried && !carried->empty() && lagged()) restore_carried(*carried);
+    if (carried && !carried->empty() && (lagged() || leapfrog())) restore_carried(*carried);
   } else {
     initialise_material_state();
   }
@@ -480,15 +486,29 @@ void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) 
 
 // Velocity gradient (raw for continuity, corrected for the material), XSPH and Balsara.
 template <class G>
-void GeometrySolver<G>::sums(Rates& r) {
-  StageTimer t(timers_, "sums");
-  View w = view();
-  const auto& num = setup_.numerics;
+void GeometrySolver<G>::update_row_weights() {
+  const View w = view();
   const std::size_t n_rows = p_.size();
   eta_.resize(n_rows);
   volume_.resize(n_rows);
   inv_eta_.resize(n_rows);
   ring_w_.resize(n_rows);
+#pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
+  for (std::size_t j = 0; j < n_rows; ++j) {
+    ring_w_[j] = ring_weight(w.x + j * D);
+    eta_[j] = w.rho[j] * ring_w_[j];
+    volume_[j] = w.m[j] / eta_[j];
+    inv_eta_[j] = 1.0 / eta_[j];
+  }
+}
+
+template <class G>
+void GeometrySolver<G>::sums(Rates& r) {
+  StageTimer t(timers_, "sums");
+  View w = view();
+  const auto& num = setup_.numerics;
+  const std::size_t n_rows = p_.size();
+  update_row_weights();
   correction_.assign(n_rows, Mat::Identity());
   const bool quadratic = quadratic_gradient();
   quadratic_.assign(quadratic ? n_rows : 0, QuadraticRow{});
@@ -497,14 +517,6 @@ void GeometrySolver<G>::sums(Rates& r) {
   // correction keep A = I.
   const bool reference = w.X != nullptr && num.hourglass_stiffness > 0.0;
   reference_gradient_.assign(reference ? n_rows : 0, Mat::Identity());
-#pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
-  for (std::size_t j = 0; j < n_rows; ++j) {
-    ring_w_[j] = ring_weight(w.x + j * D);
-    eta_[j] = w.rho[j] * ring_w_[j];
-    volume_[j] = w.m[j] / eta_[j];
-    inv_eta_[j] = 1.0 / eta_[j];
-  }
-
   size_kept_pairs();
   with_kernel_profile<D>(num.kernel, [&](auto profile) { sum_rows<decltype(profile)>(r, w); });
   // Dormant particles: zero rates (Rates::reset), and the viscosity factor of a zero velocity
@@ -1042,6 +1054,7 @@ DtVote GeometrySolver<G>::next_dt() const {
   auto* self = const_cast<GeometrySolver*>(this);  // rates of the current state are a cache
   if (!rates_valid_) {
     // Lagged-midpoint without usable carried rates: the start state's, as the midpoint takes.
+    // Leapfrog: the start state's a and de/dt are the first kick.
     self->compute_rates(lagged() ? self->rates_h_ : self->rates_n_, nullptr);
     self->rates_valid_ = true;
     self->rates_at_start_ = true;
@@ -1138,6 +1151,7 @@ void GeometrySolver<G>::list_changed_rows(const std::vector<std::uint32_t>& pred
 template <class G>
 StepReport GeometrySolver<G>::step(double dt_cap) {
   if (lagged()) return step_lagged(dt_cap);
+  if (leapfrog()) return step_leapfrog(dt_cap);
   const DtVote vote = next_dt();                    // also computes rates_n_
   const bool healthy_at_start = all_rows_healthy_;  // a rolled-back attempt may not keep it
   StepReport report = limited_by(vote, dt_cap);
@@ -1177,7 +1191,7 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
         fmt::format("; step rejected at {:.4g} s: {}; reduced to {:.4g} s", dt, rejected, 0.5 * dt);
     dt *= 0.5;
   }
-  finish_step(report, dt);
+  finish_step(report, dt, summed_boundary_power(rates_h_));
   rates_valid_ = false;  // rates_n_ belong to the start state: the next step evaluates anew
   return report;
 }
@@ -1212,7 +1226,15 @@ RunError GeometrySolver<G>::collapse_error(double dt, const StepReport& report) 
 }
 
 template <class G>
-void GeometrySolver<G>::finish_step(StepReport& report, double dt) {
+double GeometrySolver<G>::summed_boundary_power(const Rates& r) const {
+  double power = 0.0;
+  for (double bp : r.boundary_power)
+    power += bp;
+  return power;
+}
+
+template <class G>
+void GeometrySolver<G>::finish_step(StepReport& report, double dt, double boundary_power) {
   report.limiting.value = dt;
   {
     StageTimer t(timers_, "neighbours");
@@ -1225,10 +1247,7 @@ void GeometrySolver<G>::finish_step(StepReport& report, double dt) {
   for (std::size_t i = 0; i < n_owned_; ++i)
     isolated += nl_.count(i) == 0;
   report.isolated = isolated;
-  double power = 0.0;
-  for (double bp : rates_h_.boundary_power)
-    power += bp;
-  clock_.boundary_work += dt * power;
+  clock_.boundary_work += dt * boundary_power;
   clock_.time += dt;
   clock_.steps += 1;
   clock_.last_dt = dt;
@@ -1308,7 +1327,7 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
         fmt::format("; step rejected at {:.4g} s: {}; reduced to {:.4g} s", dt, rejected, 0.5 * dt);
     dt *= 0.5;
   }
-  finish_step(report, dt);
+  finish_step(report, dt, summed_boundary_power(rates_h_));
   rates_valid_ = true;  // rates_h_ drive the next step's predictor
   return report;
 }
@@ -1317,6 +1336,14 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
 // balsara, which forces() reads for dormant rows too.
 template <class G>
 Solver::Carried GeometrySolver<G>::carried() const {
+  if (leapfrog()) {
+    if (!rates_valid_) return {};
+    // The first kick of the next step: dvdt, dedt and the boundary power of the last
+    // evaluation (the votes read dvdt too).
+    return {{"dvdt", rates_n_.dvdt},
+            {"dedt", rates_n_.dedt},
+            {"boundary_power", rates_n_.boundary_power}};
+  }
   if (!lagged() || !rates_valid_ || rates_at_start_) return {};  // nothing carried
   const Rates& r = rates_h_;
   Solver::Carried out;
@@ -1333,7 +1360,7 @@ Solver::Carried GeometrySolver<G>::carried() const {
 
 template <class G>
 void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
-  Rates& r = rates_h_;
+  Rates& r = leapfrog() ? rates_n_ : rates_h_;
   r.resize(n_owned_);
   std::vector<double> dormant;
   const auto take = [&](const std::string& name, std::vector<double>& into, std::size_t per) {
@@ -1347,6 +1374,14 @@ void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
       }
     throw InputError("", 0, "carried/" + name, "missing from the checkpoint");
   };
+  if (leapfrog()) {
+    take("dvdt", r.dvdt, D);
+    take("dedt", r.dedt, 1);
+    take("boundary_power", r.boundary_power, 1);
+    find_dormant(r, nullptr);  // dormancy is off with the leapfrog: every row active
+    rates_valid_ = true;
+    return;
+  }
   take("dxdt", r.dxdt, D);
   take("dvdt", r.dvdt, D);
   take("drhodt", r.drhodt, 1);

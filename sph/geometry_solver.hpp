@@ -25,6 +25,19 @@
 // into the checkpoint (carried()), so a restart continues bit-identically. Stability: on
 // y' = lambda y the scheme is Adams-Bashforth 2 (docs/solver.md, Time step).
 //
+// numerics.integrator = "leapfrog" (sph/leapfrog.cpp): kick-drift-kick, one evaluation a step,
+// its two pair loops split by the material update,
+//   v_h = v_n + dt/2 a_n,  x_n+1 = x_n + dt v_h                  [kick, drift]
+//   sums at (x_n+1, v_h): grad v, drho/dt;  rho_n+1 = rho_n + dt drho/dt
+//   material law over dt from state_n with that grad v, at e* = e_n + dt de/dt_n
+//   forces at (x_n+1, sigma_n+1) with v* = v_n + dt a_n:  a_n+1, de/dt_n+1
+//   v_n+1 = v_h + dt/2 a_n+1,  e_n+1 = e_n + dt/2 (de/dt_n + de/dt_n+1)    [kick]
+// (x, rho, s) drift with v_h and v is kicked by the stress they give: on the oscillator this is
+// Stoermer-Verlet. The energy equation takes the force loop's pairwise work at the predicted
+// end velocity v* (as Phantom's leapfrog does), so kinetic + internal energy is conserved to
+// O(dt^2) without a first-order drift. a_n, de/dt_n and the boundary power (rates_n_) are
+// carried to the next step and checkpointed.
+//
 // Formulation (documented choices):
 //  - Gather: each particle sums over its own neighbours, no atomics, fixed summation order
 //    (neighbour lists sorted by index, pairs beyond the support skipped), so results do not
@@ -131,6 +144,10 @@ struct Plane {
   std::string name;
   bool unilateral = false;  // rigid wall: pushes, never pulls (ghosts off when not in contact)
 };
+
+// The start-of-step copy: the fields a step writes (every field but mass, material, body, id,
+// kind and reference_position), copied on the threads when `parallel`.
+Particles copy_on_threads(const Particles& p, bool parallel);
 
 template <class G>
 class GeometrySolver final : public SolverCore {
@@ -448,6 +465,16 @@ class GeometrySolver final : public SolverCore {
   bool rates_valid_ = false;
   bool rates_at_start_ = false;
   bool lagged() const { return setup_.numerics.integrator == Integrator::kLaggedMidpoint; }
+  bool leapfrog() const { return setup_.numerics.integrator == Integrator::kLeapfrog; }
+  // Leapfrog (sph/leapfrog.cpp): rates_n_ hold the last evaluation's a, de/dt and boundary
+  // power (the next step's first kick); rates_h_ are the evaluation's scratch.
+  StepReport step_leapfrog(double dt_cap);
+  void leapfrog_drift(const Particles& start, double dt);
+  void leapfrog_evaluation(const Particles& start, double dt);
+  void leapfrog_kick(const Particles& start, double dt);
+  // eta = rho w, m / eta and 1 / eta of every row from its present density (sums(); again
+  // before the leapfrog's forces, after the material update changed rho).
+  void update_row_weights();
   // Lagged-midpoint: the quiet flags of the step's start state, which find_dormant needs for
   // the evaluation at the half state (the midpoint scheme has them in rates_n_.quiet).
   std::vector<std::uint8_t> start_quiet_;
@@ -464,7 +491,9 @@ class GeometrySolver final : public SolverCore {
   // The health check of the end state and the step-rejection test: why the step is rejected
   // (empty when accepted); throws once the step was halved kMaxStepRejections times.
   std::string checked_end_state(const Particles& start, double dt, const StepReport& report);
-  void finish_step(StepReport& report, double dt);
+  // `boundary_power`: the power of the ghost pairs and fixed particles over the step, summed.
+  void finish_step(StepReport& report, double dt, double boundary_power);
+  double summed_boundary_power(const Rates& r) const;
   std::size_t n_owned_ = 0;
   unsigned needs_ = 0;
   // Per-row scratch of the force stage (ghosts included).

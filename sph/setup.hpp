@@ -21,7 +21,10 @@ enum class GradientOrder { kLinear, kQuadratic };
 // corrector (state_n+1 = state_n + dt rates(state_h)), with the half state predicted from the
 // previous step's half-step rates, so one evaluation a step; second order, but on an undamped
 // oscillator it is Adams-Bashforth 2 (docs/solver.md, Time step), less stable than the midpoint.
-enum class Integrator { kMidpoint, kLaggedMidpoint };
+// kLeapfrog: kick-drift-kick with the material update between the two pair loops of its one
+// evaluation (sph/leapfrog.cpp); on an undamped oscillator it is the Stoermer-Verlet scheme
+// (stable to omega dt = 2, no growth). Not with dormant particles, XSPH or adaptive h.
+enum class Integrator { kMidpoint, kLaggedMidpoint, kLeapfrog };
 
 struct Numerics {
   KernelKind kernel = KernelKind::kWendlandC2;

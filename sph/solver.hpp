@@ -81,7 +81,8 @@ class Solver {
   Clock clock() const;
   // For checkpoints: what the integrator carries from one step to the next besides the
   // particles, as named per-particle arrays (numerics.integrator = "lagged-midpoint": the
-  // rates of the last step's half state); empty for the midpoint scheme.
+  // rates of the last step's half state; "leapfrog": the last evaluation's dv/dt, de/dt and
+  // boundary power); empty for the midpoint scheme.
   using Carried = std::vector<std::pair<std::string, std::vector<double>>>;
   Carried carried() const;
   // Rebuilds from checkpointed particles, clock and carried arrays; gives bit-identical

@@ -186,4 +186,9 @@ TEST_CASE("restart continues bit for bit like an uninterrupted run", "[app][chec
   const std::vector<std::string> lagged = {"numerics.integrator=\"lagged-midpoint\""};
   check_restart_identity("gas_1d_lagged", "tests/app/good_scenes/tiny_gas.toml", 0.01, lagged);
   check_restart_identity("rubber_rz_lagged", "tests/app/good_scenes/tiny_rz.toml", 4e-6, lagged);
+  // The leapfrog carries the last evaluation's acceleration, energy rate and boundary power.
+  const std::vector<std::string> leapfrog = {"numerics.integrator=\"leapfrog\"",
+                                             "numerics.dormant_particles=false"};
+  check_restart_identity("rubber_rz_leapfrog", "tests/app/good_scenes/tiny_rz.toml", 4e-6,
+                         leapfrog);
 }

@@ -8,7 +8,9 @@
 //  - results bit-identical on 1 and 2 threads (gather formulation, fixed summation order);
 //  - restore() from a copy of the state and clock continues bit-identically;
 //  - the same for numerics.integrator = "lagged-midpoint" (one rate evaluation per step), whose
-//    restore needs the rates it carries (Solver::carried()).
+//    restore needs the rates it carries (Solver::carried());
+//  - the same for numerics.integrator = "leapfrog" (kick-drift-kick), which also holds the
+//    energy bound at CFL 0.3 on the stiff set-ups where the lagged scheme does not.
 #include <omp.h>
 
 #include <catch2/catch.hpp>
@@ -72,6 +74,8 @@ sph::SolverSetup setup(sph::Geometry g, bool corrected_momentum = false,
   s.numerics.corrected_momentum = corrected_momentum;
   s.numerics.gradient_order = order;
   s.numerics.hourglass_stiffness = hourglass_stiffness;
+  // The leapfrog step has no dormant particles (sph/leapfrog.cpp); these blocks all move.
+  if (integrator == sph::Integrator::kLeapfrog) s.numerics.dormant_particles = false;
   s.materials.push_back({"elastic", aluminium_like()});
   return s;
 }
@@ -299,8 +303,9 @@ TEST_CASE("integrators: energy drift against CFL", "[.][integrator-scan]") {
       {"RZ hourglass", sph::Geometry::kAxisymmetric2D, {10, 15, 1}, true, quad, 1.0},
       {"3D hourglass", sph::Geometry::kCartesian3D, {8, 8, 8}, true, quad, 1.0}};
   for (const Case& c : cases)
-    for (double cfl : {0.05, 0.1, 0.15, 0.2, 0.3, 0.4})
-      for (auto integrator : {sph::Integrator::kMidpoint, sph::Integrator::kLaggedMidpoint}) {
+    for (double cfl : {0.025, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4})
+      for (auto integrator : {sph::Integrator::kMidpoint, sph::Integrator::kLaggedMidpoint,
+                              sph::Integrator::kLeapfrog}) {
         const Drift d =
             collide(c.g, c.n, kImpactTime, cfl, c.corrected, c.order, c.hourglass, integrator);
         WARN(c.name << " | cfl " << cfl << " | integrator " << int(integrator) << " | energy "
@@ -324,4 +329,102 @@ TEST_CASE("lagged-midpoint integrator: bit-identical on 1 and 2 threads",
   omp_set_num_threads(saved);
   CHECK(one.time() == two.time());
   CHECK(bit_identical(std::as_const(one).particles(), std::as_const(two).particles()));
+}
+
+// The leapfrog (kick-drift-kick) integrator: the same pair terms, so momentum to round-off;
+// energy within the midpoint's bound (0.5% of KE at CFL 0.3, chosen before the run), also on
+// the set-ups that nothing damps (3D quadratic gradient with corrected momentum, the
+// hourglass stiffness in RZ and 3D), where the lagged-midpoint scheme at CFL 0.3 gives 2-10%
+// (docs/solver.md): the leapfrog is stable on the imaginary axis.
+TEST_CASE("leapfrog integrator: momentum to round-off and energy, all geometries",
+          "[conservation][integrator][leapfrog]") {
+  const auto lin = sph::GradientOrder::kLinear, q = sph::GradientOrder::kQuadratic;
+  const auto lf = sph::Integrator::kLeapfrog;
+  check_conservation(sph::Geometry::kLine1D, {40, 1, 1}, false, lin, 0.0, lf);
+  check_conservation(sph::Geometry::kPlane2D, {20, 15, 1}, false, lin, 0.0, lf);
+  check_conservation(sph::Geometry::kAxisymmetric2D, {10, 15, 1}, false, lin, 0.0, lf);
+  check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, false, lin, 0.0, lf);
+  check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, true, q, 0.0, lf);
+  check_conservation(sph::Geometry::kAxisymmetric2D, {10, 15, 1}, true, q, 1.0, lf);
+  check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, true, q, 1.0, lf);
+}
+
+// Measured where the second-order term leads: from CFL 0.15 up a term of the other sign that
+// grows faster takes over (2D: -2.6e-4 at 0.2, +8e-5 at 0.3, +2.4e-3 at 0.4; the hidden
+// [integrator-scan] case prints the table), so halving 0.3 says nothing about the order.
+TEST_CASE("leapfrog integrator: energy error is second order in the time step",
+          "[conservation][integrator][leapfrog]") {
+  const auto lin = sph::GradientOrder::kLinear;
+  const auto lf = sph::Integrator::kLeapfrog;
+  const double e1 =
+      collide(sph::Geometry::kPlane2D, {20, 15, 1}, kImpactTime, 0.05, false, lin, 0.0, lf)
+          .energy_over_ke;
+  const double e2 =
+      collide(sph::Geometry::kPlane2D, {20, 15, 1}, kImpactTime, 0.025, false, lin, 0.0, lf)
+          .energy_over_ke;
+  CHECK(std::abs(e2) < std::abs(e1) / 3.0);
+}
+
+// The leapfrog carries the last evaluation's acceleration, energy rate and boundary power:
+// restore() with them continues bit for bit; without them it evaluates the start state afresh
+// (at v_n instead of the predicted v*), and the result differs.
+TEST_CASE("leapfrog integrator: restore() with the carried rates continues bit-identically",
+          "[conservation][restart][integrator][leapfrog]") {
+  const auto lin = sph::GradientOrder::kLinear;
+  const auto lf = sph::Integrator::kLeapfrog;
+  for (auto g : {sph::Geometry::kPlane2D, sph::Geometry::kAxisymmetric2D}) {
+    const auto s = setup(g, false, lin, 0.0, lf);
+    sph::Solver solver(s, colliding_blocks(g, {16, 12, 1}));
+    run(solver, 15);
+    const sph::Particles state = std::as_const(solver).particles();
+    const auto clock = solver.clock();
+    const auto carried = solver.carried();
+    REQUIRE(carried.size() == 3);
+    run(solver, 15);
+    auto restored = sph::Solver::restore(s, state, clock, carried);
+    run(restored, 15);
+    CHECK(restored.time() == solver.time());
+    CHECK(restored.steps() == solver.steps());
+    CHECK(restored.totals().boundary_work == solver.totals().boundary_work);
+    CHECK(bit_identical(std::as_const(solver).particles(), std::as_const(restored).particles()));
+    auto afresh = sph::Solver::restore(s, state, clock);
+    run(afresh, 15);
+    CHECK_FALSE(
+        bit_identical(std::as_const(solver).particles(), std::as_const(afresh).particles()));
+  }
+}
+
+TEST_CASE("leapfrog integrator: bit-identical on 1 and 2 threads",
+          "[conservation][threads][integrator][leapfrog]") {
+  const auto g = sph::Geometry::kPlane2D;
+  const auto initial = colliding_blocks(g, {40, 30, 1});  // 2400 particles: loops go parallel
+  const auto s = setup(g, false, sph::GradientOrder::kLinear, 0.0, sph::Integrator::kLeapfrog);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  sph::Solver one(s, initial);
+  run(one, 20);
+  omp_set_num_threads(2);
+  sph::Solver two(s, initial);
+  run(two, 20);
+  omp_set_num_threads(saved);
+  CHECK(one.time() == two.time());
+  CHECK(bit_identical(std::as_const(one).particles(), std::as_const(two).particles()));
+}
+
+// Options the leapfrog step does not carry are refused, not ignored.
+TEST_CASE("leapfrog integrator: dormant particles, XSPH and adaptive h are refused",
+          "[integrator][leapfrog]") {
+  const auto g = sph::Geometry::kPlane2D;
+  const auto initial = colliding_blocks(g, {6, 4, 1});
+  auto s = setup(g, false, sph::GradientOrder::kLinear, 0.0, sph::Integrator::kLeapfrog);
+  CHECK_NOTHROW(sph::Solver(s, initial));
+  auto dormant = s;
+  dormant.numerics.dormant_particles = true;
+  CHECK_THROWS_WITH(sph::Solver(dormant, initial), Catch::Contains("dormant_particles = false"));
+  auto xsph = s;
+  xsph.numerics.xsph = 0.5;
+  CHECK_THROWS_WITH(sph::Solver(xsph, initial), Catch::Contains("xsph = 0"));
+  auto adaptive = s;
+  adaptive.numerics.adaptive_h = true;
+  CHECK_THROWS_WITH(sph::Solver(adaptive, initial), Catch::Contains("adaptive_h = false"));
 }

@@ -32,6 +32,7 @@ sph::Particles standing_wave() {
 sph::SolverSetup bar_setup(sph::Integrator integrator) {
   sph::SolverSetup s = testing::elastic_line_setup(kRho, kK, kG);
   s.numerics.integrator = integrator;
+  if (integrator == sph::Integrator::kLeapfrog) s.numerics.dormant_particles = false;
   return s;
 }
 
@@ -85,4 +86,30 @@ TEST_CASE("lagged-midpoint integrator: the first step is the midpoint step", "[i
   // The second step differs: it predicts from the first step's half-step rates.
   CHECK(velocity_after(sph::Integrator::kMidpoint, dt, 2) !=
         velocity_after(sph::Integrator::kLaggedMidpoint, dt, 2));
+}
+
+// The leapfrog (kick-drift-kick): second order (halving dt cuts the error by at least 3, 4
+// expected), and at the CFL step within 2 times the midpoint's error (bound chosen before the
+// run; on the oscillator the leapfrog's frequency error is theta^2 / 24 and the midpoint's
+// theta^2 / 6, but the viscosity and the half-step velocity in the sums are not modelled there,
+// so only the same order and a constant of the same size are asked).
+TEST_CASE("leapfrog integrator: second order in time on a standing wave",
+          "[integrator][leapfrog]") {
+  const double c = std::sqrt((kK + 4.0 * kG / 3.0) / kRho);
+  const double dt_cfl = 0.95 * 0.3 * 1.3 * kDx / c;
+  const int steps = 200;
+  const auto ref = velocity_after(sph::Integrator::kMidpoint, dt_cfl / 16, 16 * steps);
+  double mid = max_difference(velocity_after(sph::Integrator::kMidpoint, dt_cfl, steps), ref);
+  double err[2];
+  for (int k = 0; k < 2; ++k) {
+    const int factor = 1 << k;
+    err[k] = max_difference(
+        velocity_after(sph::Integrator::kLeapfrog, dt_cfl / factor, steps * factor), ref);
+  }
+  WARN("standing wave, max |v - v_ref| / V: midpoint at dt_cfl "
+       << mid << "; leapfrog at dt_cfl " << err[0] << ", at dt_cfl / 2 " << err[1] << " (ratio "
+       << err[0] / err[1] << ")");
+  CHECK(err[0] > 0.0);
+  CHECK(err[0] / err[1] > 3.0);
+  CHECK(err[0] < 2.0 * mid);
 }
