@@ -113,14 +113,6 @@ Spacing parse_numerics(sph::Numerics& n, const toml::value& v) {
   n.dt_min = r.positive("dt_min", r.number("dt_min", n.dt_min));
   if (!(n.dt_min < n.dt_max)) throw r.error("dt_min", "must be below numerics.dt_max");
   n.dormant_particles = r.boolean("dormant_particles", n.dormant_particles);
-  if (n.integrator == sph::Integrator::kLeapfrog) {
-    // What the leapfrog step does not carry (sph/leapfrog.cpp): its drift would need the sums
-    // of the end state (XSPH, dh/dt), and dormancy the quiet flags of two stages.
-    if (n.dormant_particles)
-      throw r.error("integrator", "\"leapfrog\" needs numerics.dormant_particles = false");
-    if (n.xsph > 0.0) throw r.error("integrator", "\"leapfrog\" needs numerics.xsph = 0");
-    if (n.adaptive_h) throw r.error("integrator", "\"leapfrog\" needs numerics.adaptive_h = false");
-  }
   r.finish();
   return sp;
 }

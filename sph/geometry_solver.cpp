@@ -70,11 +70,6 @@ GeometrySolver<G>::GeometrySolver(SolverSetup setup, Particles particles,
     r->with_dhdt = setup_.numerics.adaptive_h;
     r->with_balsara = setup_.numerics.balsara || setup_.numerics.viscosity_compression_switch;
   }
-  const auto& num = setup_.numerics;
-  if (leapfrog() && (num.dormant_particles || num.xsph > 0.0 || num.adaptive_h))
-    throw InputError("", 0, "numerics.integrator",
-                     "\"leapfrog\" needs dormant_particles = false, xsph = 0 and adaptive_h = "
-                     "false (sph/leapfrog.cpp)");
   check_and_register_fields();
   set_up_planes();
   if (restoring) {
@@ -1340,9 +1335,11 @@ Solver::Carried GeometrySolver<G>::carried() const {
     if (!rates_valid_) return {};
     // The first kick of the next step: dvdt, dedt and the boundary power of the last
     // evaluation (the votes read dvdt too).
-    return {{"dvdt", rates_n_.dvdt},
-            {"dedt", rates_n_.dedt},
-            {"boundary_power", rates_n_.boundary_power}};
+    Solver::Carried out = {{"dvdt", rates_n_.dvdt},
+                           {"dedt", rates_n_.dedt},
+                           {"boundary_power", rates_n_.boundary_power}};
+    if (setup_.numerics.xsph != 0.0) out.emplace_back("dxdt", rates_n_.dxdt);  // XSPH term
+    return out;
   }
   if (!lagged() || !rates_valid_ || rates_at_start_) return {};  // nothing carried
   const Rates& r = rates_h_;
@@ -1378,8 +1375,17 @@ void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
     take("dvdt", r.dvdt, D);
     take("dedt", r.dedt, 1);
     take("boundary_power", r.boundary_power, 1);
-    find_dormant(r, nullptr);  // dormancy is off with the leapfrog: every row active
+    if (setup_.numerics.xsph != 0.0) take("dxdt", r.dxdt, D);  // else 0: no XSPH term
+    // Every row counts as active and written: the next reset of these rates clears whatever
+    // the next evaluation finds dormant.
+    r.dormant.assign(n_owned_, 0);
+    r.quiet.assign(n_owned_, 0);
+    r.active.resize(n_owned_);
+    for (std::size_t i = 0; i < n_owned_; ++i)
+      r.active[i] = std::uint32_t(i);
+    r.n_dormant = 0;
     rates_valid_ = true;
+    rates_at_start_ = false;
     return;
   }
   take("dxdt", r.dxdt, D);

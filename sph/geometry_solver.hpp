@@ -472,6 +472,8 @@ class GeometrySolver final : public SolverCore {
   void leapfrog_drift(const Particles& start, double dt);
   void leapfrog_evaluation(const Particles& start, double dt);
   void leapfrog_kick(const Particles& start, double dt);
+  void keep_xsph_term(Rates& r);
+  void wake_for_forces(Rates& r);
   // eta = rho w, m / eta and 1 / eta of every row from its present density (sums(); again
   // before the leapfrog's forces, after the material update changed rho).
   void update_row_weights();

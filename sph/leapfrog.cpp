@@ -5,13 +5,21 @@
 // the law made from that velocity gradient. So the stress and the positions are both
 // "positions" of a partitioned scheme, and on an undamped oscillator it is Stoermer-Verlet
 // (stable to omega dt = 2 with no growth) where the midpoint and the lagged scheme grow.
+// Dormant particles, XSPH and adaptive h as in the midpoint step, with what the split needs:
+// dormancy tested again before the forces (wake_for_forces), the XSPH term of the last
+// evaluation in the drift, h drifted after both loops.
 #include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
 
 #include "sph/geometry_solver.hpp"
 
 namespace sphimpact::sph {
 
-// x_n+1 = x_n + dt v_h, v = v_h = v_n + dt/2 a_n (fixed particles: a = 0), every owned row.
+// v = v_h = v_n + dt/2 a_n, x_n+1 = x_n + dt (v_h + XSPH), every owned row (fixed particles:
+// a = 0). The XSPH term is the last evaluation's (rates_n_.dxdt holds it alone, see
+// keep_xsph_term): the drift comes before this step's sums.
 template <class G>
 void GeometrySolver<G>::leapfrog_drift(const Particles& start, double dt) {
   StageTimer t(timers_, "integrate");
@@ -19,28 +27,86 @@ void GeometrySolver<G>::leapfrog_drift(const Particles& start, double dt) {
   const double* x0 = start.real("position").data();
   const double* v0 = start.real("velocity").data();
   const double* a0 = rates_n_.dvdt.data();
+  const double* xsph0 = rates_n_.dxdt.data();
   if (rows_written_.size() != n_owned_) rows_written_.assign(n_owned_, 1);
 #pragma omp parallel for schedule(static) if (n_owned_ >= kMinParallelParticles)
   for (std::size_t i = 0; i < n_owned_; ++i) {
     rows_written_[i] = 1;
     for (std::size_t a = i * D; a < (i + 1) * D; ++a) {
       w.v[a] = v0[a] + 0.5 * dt * a0[a];
-      w.x[a] = x0[a] + dt * w.v[a];
+      w.x[a] = x0[a] + dt * (w.v[a] + xsph0[a]);
     }
   }
 }
 
-// The one evaluation, into rates_h_: sums at (x_n+1, v_h); rho_n+1 and the predicted energy
-// e* = e_n + dt de/dt_n; the law over dt from the start state; then the forces with the end
-// state's stress and density at the predicted velocity v* = v_n + dt a_n.
+// sums() gives dx/dt = v + XSPH for the active rows; the leapfrog drifts with its own v_h, so
+// it keeps the XSPH term alone (exactly 0 without XSPH: v - v). Dormant rows have dx/dt = 0.
+template <class G>
+void GeometrySolver<G>::keep_xsph_term(Rates& r) {
+  const double* v = p_.real("velocity").data();
+  const std::size_t n_active = r.active.size();
+#pragma omp parallel for schedule(static) if (n_active >= kMinParallelParticles)
+  for (std::size_t k = 0; k < n_active; ++k) {
+    const std::size_t i = r.active[k];
+    for (std::size_t a = i * D; a < (i + 1) * D; ++a)
+      r.dxdt[a] -= v[a];
+  }
+}
+
+// Dormant particles: the sums took the rows quiet at the drifted state (start stress, v_h) with
+// quiet neighbours; the material update has since stressed the rows next to the stirred ones,
+// and v* replaced v_h. A row stays dormant for the forces only if it and every listed row are
+// still quiet; the others join the active list, so the force loop computes them as the full
+// computation would. Only the rows the sums computed can have been stressed, so they wake their
+// listed neighbours (scatter; lists of owned pairs are symmetric), and each dormant row tests
+// itself and its ghost neighbours (which sort last). Rows only ever join: a dormant row's rates
+// were zeroed before the sums (Rates::reset).
+template <class G>
+void GeometrySolver<G>::wake_for_forces(Rates& r) {
+  if (r.n_dormant == 0) return;
+  View w = view();
+  const std::size_t n_rows = p_.size();
+  const bool threads = n_owned_ >= kMinParallelParticles;
+#pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
+  for (std::size_t j = 0; j < n_rows; ++j)
+    quiet_rows_[j] = quiet_row(w, j);
+  const std::size_t n_active = r.active.size();
+  // Dynamic: the computed rows cluster in index ranges (find_dormant's scatter).
+#pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
+  for (std::size_t k = 0; k < n_active; ++k) {
+    const std::uint32_t j = r.active[k];
+    if (quiet_rows_[j]) continue;
+    for (const std::uint32_t i : nl_.of(j))
+      if (i < n_owned_)
+        std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
+  }
+#pragma omp parallel for schedule(static) if (threads)
+  for (std::size_t i = 0; i < n_owned_; ++i) {
+    if (!r.dormant[i]) continue;
+    bool stirred = !quiet_rows_[i];
+    const auto list = nl_.of(i);
+    for (auto j = list.rbegin(); !stirred && j != list.rend() && *j >= n_owned_; ++j)
+      stirred = !quiet_rows_[*j];
+    if (stirred) r.dormant[i] = 0;
+  }
+  const std::size_t still = std::size_t(std::count(r.dormant.begin(), r.dormant.end(), 1));
+  if (still == r.n_dormant) return;
+  r.active.clear();
+  for (std::size_t i = 0; i < n_owned_; ++i)
+    if (!r.dormant[i]) r.active.push_back(std::uint32_t(i));
+  r.n_dormant = still;
+  last_dormant_ = still;
+}
+
 template <class G>
 void GeometrySolver<G>::leapfrog_evaluation(const Particles& start, double dt) {
   Rates& r = rates_h_;
   prepare_neighbours();
   r.written.swap(r.active);
-  find_dormant(r, nullptr);  // every row is active (no dormancy with the leapfrog)
+  find_dormant(r, nullptr);  // quiet now: the start stress with v_h
   r.reset(n_owned_);
   sums(r);
+  keep_xsph_term(r);
   {
     StageTimer t(timers_, "integrate");
     View w = view();
@@ -73,12 +139,15 @@ void GeometrySolver<G>::leapfrog_evaluation(const Particles& start, double dt) {
     refresh_ghosts();
     ghost_active_ = contact;
   }
+  wake_for_forces(r);
   update_row_weights();  // 1 / eta of the new density, which the force loop weighs pairs with
   forces(r);
   std::fill(rows_written_.begin(), rows_written_.end(), std::uint8_t(0));
 }
 
-// v_n+1 = v_n + dt/2 (a_n + a_n+1), e_n+1 = e_n + dt/2 (de/dt_n + de/dt_n+1).
+// v_n+1 = v_n + dt/2 (a_n + a_n+1), e_n+1 = e_n + dt/2 (de/dt_n + de/dt_n+1); adaptive h:
+// h_n+1 = h_n + dt dh/dt (of the sums, at v_h: h drifts as rho does, after both pair loops, so
+// both used h_n).
 template <class G>
 void GeometrySolver<G>::leapfrog_kick(const Particles& start, double dt) {
   StageTimer t(timers_, "integrate");
@@ -89,17 +158,24 @@ void GeometrySolver<G>::leapfrog_kick(const Particles& start, double dt) {
   const double* a1 = rates_h_.dvdt.data();
   const double* de0 = rates_n_.dedt.data();
   const double* de1 = rates_h_.dedt.data();
+  const double* h0 = start.real("h").data();
+  const double* dh = rates_h_.with_dhdt ? rates_h_.dhdt.data() : nullptr;
 #pragma omp parallel for schedule(static) if (n_owned_ >= kMinParallelParticles)
   for (std::size_t i = 0; i < n_owned_; ++i) {
     for (std::size_t a = i * D; a < (i + 1) * D; ++a)
       w.v[a] = v0[a] + 0.5 * dt * (a0[a] + a1[a]);
     w.e[i] = e0[i] + 0.5 * dt * (de0[i] + de1[i]);
+    if (dh) w.h[i] = h0[i] + dt * dh[i];
   }
 }
 
 template <class G>
 StepReport GeometrySolver<G>::step_leapfrog(double dt_cap) {
   const DtVote vote = next_dt();  // the votes of the last evaluation (rates_n_)
+  if (rates_at_start_) {
+    keep_xsph_term(rates_n_);  // next_dt() just evaluated the start state (at v_n)
+    rates_at_start_ = false;
+  }
   StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
   const Particles start = copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
@@ -143,7 +219,9 @@ StepReport GeometrySolver<G>::step_leapfrog(double dt_cap) {
   template StepReport GeometrySolver<G>::step_leapfrog(double);                   \
   template void GeometrySolver<G>::leapfrog_drift(const Particles&, double);      \
   template void GeometrySolver<G>::leapfrog_evaluation(const Particles&, double); \
-  template void GeometrySolver<G>::leapfrog_kick(const Particles&, double);
+  template void GeometrySolver<G>::leapfrog_kick(const Particles&, double);       \
+  template void GeometrySolver<G>::keep_xsph_term(Rates&);                        \
+  template void GeometrySolver<G>::wake_for_forces(Rates&);
 SPHIMPACT_LEAPFROG(Line1D)
 SPHIMPACT_LEAPFROG(PlaneStrain)
 SPHIMPACT_LEAPFROG(Axisymmetric)

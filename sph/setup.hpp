@@ -23,7 +23,7 @@ enum class GradientOrder { kLinear, kQuadratic };
 // oscillator it is Adams-Bashforth 2 (docs/solver.md, Time step), less stable than the midpoint.
 // kLeapfrog: kick-drift-kick with the material update between the two pair loops of its one
 // evaluation (sph/leapfrog.cpp); on an undamped oscillator it is the Stoermer-Verlet scheme
-// (stable to omega dt = 2, no growth). Not with dormant particles, XSPH or adaptive h.
+// (stable to omega dt = 2, no growth).
 enum class Integrator { kMidpoint, kLaggedMidpoint, kLeapfrog };
 
 struct Numerics {

@@ -74,8 +74,6 @@ sph::SolverSetup setup(sph::Geometry g, bool corrected_momentum = false,
   s.numerics.corrected_momentum = corrected_momentum;
   s.numerics.gradient_order = order;
   s.numerics.hourglass_stiffness = hourglass_stiffness;
-  // The leapfrog step has no dormant particles (sph/leapfrog.cpp); these blocks all move.
-  if (integrator == sph::Integrator::kLeapfrog) s.numerics.dormant_particles = false;
   s.materials.push_back({"elastic", aluminium_like()});
   return s;
 }
@@ -411,20 +409,35 @@ TEST_CASE("leapfrog integrator: bit-identical on 1 and 2 threads",
   CHECK(bit_identical(std::as_const(one).particles(), std::as_const(two).particles()));
 }
 
-// Options the leapfrog step does not carry are refused, not ignored.
-TEST_CASE("leapfrog integrator: dormant particles, XSPH and adaptive h are refused",
-          "[integrator][leapfrog]") {
+// XSPH and adaptive h with the leapfrog: the drift takes the last evaluation's XSPH term, which
+// the checkpoint carries (carried "dxdt"); h drifts after both pair loops. Restore with the
+// carried arrays continues bit for bit.
+TEST_CASE("leapfrog integrator: XSPH and adaptive h restore bit-identically",
+          "[conservation][restart][integrator][leapfrog]") {
   const auto g = sph::Geometry::kPlane2D;
-  const auto initial = colliding_blocks(g, {6, 4, 1});
   auto s = setup(g, false, sph::GradientOrder::kLinear, 0.0, sph::Integrator::kLeapfrog);
-  CHECK_NOTHROW(sph::Solver(s, initial));
-  auto dormant = s;
-  dormant.numerics.dormant_particles = true;
-  CHECK_THROWS_WITH(sph::Solver(dormant, initial), Catch::Contains("dormant_particles = false"));
-  auto xsph = s;
-  xsph.numerics.xsph = 0.5;
-  CHECK_THROWS_WITH(sph::Solver(xsph, initial), Catch::Contains("xsph = 0"));
-  auto adaptive = s;
-  adaptive.numerics.adaptive_h = true;
-  CHECK_THROWS_WITH(sph::Solver(adaptive, initial), Catch::Contains("adaptive_h = false"));
+  s.numerics.xsph = 0.5;
+  s.numerics.adaptive_h = true;
+  sph::Solver solver(s, colliding_blocks(g, {16, 12, 1}));
+  const double h0 = solver.particles().real("h")[0];
+  run(solver, 15);
+  const sph::Particles state = std::as_const(solver).particles();
+  const auto clock = solver.clock();
+  const auto carried = solver.carried();
+  REQUIRE(carried.size() == 4);
+  CHECK(state.real("h")[0] != h0);  // h moved
+  run(solver, 15);
+  auto restored = sph::Solver::restore(s, state, clock, carried);
+  run(restored, 15);
+  CHECK(bit_identical(std::as_const(solver).particles(), std::as_const(restored).particles()));
+  // The carried term matters: zeroed, the drift differs; missing, the restore is refused.
+  auto zeroed = carried;
+  std::fill(zeroed.back().second.begin(), zeroed.back().second.end(), 0.0);
+  auto afresh = sph::Solver::restore(s, state, clock, zeroed);
+  run(afresh, 15);
+  CHECK_FALSE(bit_identical(std::as_const(solver).particles(), std::as_const(afresh).particles()));
+  auto without = carried;
+  without.pop_back();
+  CHECK_THROWS_WITH(sph::Solver::restore(s, state, clock, without),
+                    Catch::Contains("carried/dxdt"));
 }

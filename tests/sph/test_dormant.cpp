@@ -1,4 +1,5 @@
-// Dormant particles (Numerics::dormant_particles, sph/geometry_solver.cpp find_dormant): a
+// Dormant particles (Numerics::dormant_particles, sph/geometry_solver.cpp find_dormant), with the
+// midpoint and the leapfrog integrators: a
 // particle at rest, unstressed, among unstressed neighbours at rest is skipped (no sums,
 // forces or material law). Oracle: the same run with dormancy off, which computes everything.
 // Quiet means below 1e-20 of the particle's own scales (kQuietFraction), not exact zero, so the
@@ -24,12 +25,13 @@ constexpr double kImpact = 300.0;  // m/s, copper onto glass
 constexpr int kSteps = 20;         // the disturbance front is then near the far side of the block
 constexpr double kRelativeTolerance = 1e-12;
 
-sph::SolverSetup glass_setup(bool dormant) {
+sph::SolverSetup glass_setup(bool dormant, sph::Integrator integrator) {
   const material::MaterialLibrary lib;
   sph::SolverSetup s;
   s.geometry = sph::Geometry::kAxisymmetric2D;
   s.materials = {lib.get("glass-seed"), lib.get("copper")};
   s.numerics.dormant_particles = dormant;
+  s.numerics.integrator = integrator;
   return s;
 }
 
@@ -48,12 +50,10 @@ sph::Particles impact_particles() {
   return testing::concatenate(glass, rod);
 }
 
-}  // namespace
-
-TEST_CASE("dormant particles: the result of computing everything, to round-off", "[dormant]") {
+void check_dormant_matches_full(sph::Integrator integrator) {
   const auto initial = impact_particles();
-  auto on = sph::make_solver_core(glass_setup(true), initial, nullptr);
-  auto off = sph::make_solver_core(glass_setup(false), initial, nullptr);
+  auto on = sph::make_solver_core(glass_setup(true, integrator), initial, nullptr);
+  auto off = sph::make_solver_core(glass_setup(false, integrator), initial, nullptr);
   std::vector<std::size_t> dormant;
   for (int k = 0; k < kSteps; ++k) {
     on->step(1e30);
@@ -88,4 +88,18 @@ TEST_CASE("dormant particles: the result of computing everything, to round-off",
     CHECK(diff <= kRelativeTolerance * largest);
   }
   CHECK(std::abs(on->clock().time - off->clock().time) <= kRelativeTolerance * off->clock().time);
+}
+
+}  // namespace
+
+TEST_CASE("dormant particles: the result of computing everything, to round-off", "[dormant]") {
+  check_dormant_matches_full(sph::Integrator::kMidpoint);
+}
+
+// The leapfrog tests dormancy twice an evaluation: before the sums, and again before the forces,
+// after the material update has stressed the rows next to the stirred ones (wake_for_forces).
+// Without the second test this run fails by orders of magnitude.
+TEST_CASE("dormant particles with the leapfrog: the result of computing everything",
+          "[dormant][leapfrog]") {
+  check_dormant_matches_full(sph::Integrator::kLeapfrog);
 }

@@ -32,7 +32,6 @@ sph::Particles standing_wave() {
 sph::SolverSetup bar_setup(sph::Integrator integrator) {
   sph::SolverSetup s = testing::elastic_line_setup(kRho, kK, kG);
   s.numerics.integrator = integrator;
-  if (integrator == sph::Integrator::kLeapfrog) s.numerics.dormant_particles = false;
   return s;
 }
 
