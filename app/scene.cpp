@@ -101,7 +101,7 @@ Spacing parse_numerics(sph::Numerics& n, const toml::value& v) {
                   ? sph::DensityMode::kContinuity
                   : sph::DensityMode::kSummation;
   const std::string integrator =
-      r.choice("integrator", {"midpoint", "lagged-midpoint", "leapfrog"}, "midpoint");
+      r.choice("integrator", {"midpoint", "lagged-midpoint", "leapfrog"}, "leapfrog");
   n.integrator = integrator == "midpoint"          ? sph::Integrator::kMidpoint
                  : integrator == "lagged-midpoint" ? sph::Integrator::kLaggedMidpoint
                                                    : sph::Integrator::kLeapfrog;

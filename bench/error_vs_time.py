@@ -32,10 +32,9 @@ Error measures (all relative or normalised, so that the scenes share one plot):
 
 Option sets: one change at a time from each scene's base: kernel (cubic-spline, wendland-c2,
 wendland-c4: the two the base does not use), numerics.kernel_gradient_correction toggled,
-h_over_dx 1.2 and 1.5 (Sod: 1.2 and 2.0, its base being 1.5), numerics.integrator "leapfrog"
-(Sod: "fixed h" and "leapfrog, fixed h", the leapfrog needing a fixed h). --quick runs 2
-resolutions and the options base, wendland-c4 and the leapfrog ones of each scene (the plate:
-base and leapfrog).
+h_over_dx 1.2 and 1.5 (Sod: 1.2 and 2.0, its base being 1.5), numerics.integrator "midpoint"
+(two rate evaluations a step; the base is the default leapfrog). --quick runs 2 resolutions
+and the options base, wendland-c4 and midpoint (the plate: base and midpoint).
 Outputs under --work-dir: error_vs_time.md (tables), error_vs_time.json, error_vs_time.png.
 """
 from __future__ import annotations
@@ -89,14 +88,14 @@ class SceneBench:
     options: dict = field(default_factory=dict)  # name -> overrides on top of base
 
 
-# The kick-drift-kick integrator (one evaluation a step; docs/solver.md), which runs without
-# dormant particles (they change the cost, not the answer).
-LEAPFROG = {"numerics.integrator": "leapfrog", "numerics.dormant_particles": False}
+# The predictor-corrector (two evaluations a step; docs/solver.md), against the base's default
+# kick-drift-kick.
+MIDPOINT = {"numerics.integrator": "midpoint"}
 
 
 def standard_options(h_values=(1.2, 1.5), kgc_base=True, kernel_base="wendland-c2") -> dict:
     """The base, the two kernels the base does not use, kgc toggled, two other h/dx, the
-    leapfrog integrator."""
+    midpoint integrator."""
     kernels = [k for k in KERNELS if k != kernel_base]
     return {
         "base": {},
@@ -104,7 +103,7 @@ def standard_options(h_values=(1.2, 1.5), kgc_base=True, kernel_base="wendland-c
         f"kgc {'off' if kgc_base else 'on'}": {
             "numerics.kernel_gradient_correction": not kgc_base},
         **{f"h/dx {h}": {"numerics.h_over_dx": h} for h in h_values},
-        "leapfrog": LEAPFROG,
+        "midpoint": MIDPOINT,
     }
 
 
@@ -203,12 +202,8 @@ def scenes() -> list[SceneBench]:
         SceneBench("sod", "setups/verification/sod.toml", [0.005, 0.0025, 0.00125, 0.000625],
                    lambda dx: {"numerics.dx": dx, "bodies.right.dx": SOD_SPACING_RATIO * dx},
                    sod_error, "L1 density",
-                   # The leapfrog needs a fixed h (the scene's is adaptive): both schemes with it.
-                   options={**{k: v for k, v in standard_options(
-                       h_values=(1.2, 2.0), kgc_base=False,
-                       kernel_base="cubic-spline").items() if k != "leapfrog"},
-                       "fixed h": {"numerics.adaptive_h": False},
-                       "leapfrog, fixed h": {**LEAPFROG, "numerics.adaptive_h": False}}),
+                   options=standard_options(h_values=(1.2, 2.0), kgc_base=False,
+                                            kernel_base="cubic-spline")),
         SceneBench("wilkins", "setups/verification/wilkins_flyer_plate.toml",
                    [4e-4, 2e-4, 1e-4, 5e-5], lambda dx: {"numerics.dx": dx},
                    wilkins_error, "final stress rel.",
@@ -229,7 +224,7 @@ def scenes() -> list[SceneBench]:
     ]
 
 
-QUICK_OPTIONS = ("base", "wendland-c4", "leapfrog", "fixed h", "leapfrog, fixed h")
+QUICK_OPTIONS = ("base", "wendland-c4", "midpoint")
 STATUS_WIDTH = 90  # characters of a failed run's message kept in the table (all in the JSON)
 QUICK_RESOLUTIONS = 2
 
@@ -245,8 +240,8 @@ def run_all(args) -> list[dict]:
         for name, opt in sb.options.items():
             if args.quick and name not in QUICK_OPTIONS:
                 continue
-            if sb.key == "plate" and args.quick and name not in ("base", "leapfrog"):
-                continue  # the plate is the slowest scene: base and leapfrog in a smoke run
+            if sb.key == "plate" and args.quick and name not in ("base", "midpoint"):
+                continue  # the plate is the slowest scene: base and midpoint in a smoke run
             for level, dx in enumerate(dxs):
                 out = os.path.join(args.work_dir, "error_vs_time", sb.key,
                                    name.replace(" ", "_").replace("/", ""), f"r{level}")

@@ -50,16 +50,17 @@ CASES = {
     "rings": ("setups/pysph/rings.toml", 1e-8, 2000, 60, 1e-6),
     "taylor_bar": ("setups/pysph/taylor_bar.toml", 1e-9, 3000, 300, 1e-6),
 }
-# Each case also with our kick-drift-kick integrator (one evaluation a step, as PySPH's own
-# integrators for these examples take; docs/solver.md), the rest as PySPH.
-LEAPFROG = {"numerics.integrator": "leapfrog"}
+# Ours runs its default kick-drift-kick integrator (one evaluation a step, as PySPH's own
+# integrators for these examples take; docs/solver.md); each case also with the two-evaluation
+# midpoint, the rest as PySPH.
+MIDPOINT = {"numerics.integrator": "midpoint"}
 OUR_VARIANTS = {
-    "oscillating_plate": {"as PySPH": {}, "as PySPH, leapfrog": LEAPFROG,
+    "oscillating_plate": {"as PySPH": {}, "as PySPH, midpoint": MIDPOINT,
                           "kgc + corrected momentum": {
                               "numerics.kernel_gradient_correction": True,
                               "numerics.corrected_momentum": True}},
-    "rings": {"as PySPH": {}, "as PySPH, leapfrog": LEAPFROG},
-    "taylor_bar": {"as PySPH": {}, "as PySPH, leapfrog": LEAPFROG},
+    "rings": {"as PySPH": {}, "as PySPH, midpoint": MIDPOINT},
+    "taylor_bar": {"as PySPH": {}, "as PySPH, midpoint": MIDPOINT},
 }
 PLATE_OUTPUT = 2.5e-3  # s between our outputs: the tip history
 RINGS_OUTPUTS = 10

@@ -49,21 +49,20 @@ import bench_common as bc  # noqa: E402
 GLASS = "setups/glass_block.toml"
 TAYLOR_3D = "setups/verification/taylor_bar_3d.toml"
 SIZES = (1e4, 1e5, 1e6)
-# (label, scene, dimension, extra keys). The glass scene also with the one-evaluation
-# integrator (docs/solver.md: an option for damped set-ups such as this one; a step is then
-# one rate evaluation instead of two), at 1e5 only. Not the Taylor bar: at CFL 0.3 that
-# integrator is unstable on it.
-# Both scenes also with the kick-drift-kick integrator (numerics.integrator = "leapfrog": one
-# evaluation a step, stable at CFL 0.3 on both; docs/solver.md), at every size.
+# (label, scene, dimension, extra keys). The base rows run the default kick-drift-kick
+# integrator (one rate evaluation a step; docs/solver.md). Both scenes also with the
+# two-evaluation midpoint (numerics.integrator = "midpoint", the default until 2026-12-21) at
+# every size, and the glass scene with the lagged midpoint (one evaluation a step too, but
+# unstable on the Taylor bar at CFL 0.3) at 1e5 only.
 LAGGED = "glass RZ, lagged-midpoint"
-LEAPFROG_SETS = {"numerics.integrator": "leapfrog"}
+MIDPOINT_SETS = {"numerics.integrator": "midpoint"}
 SCENES = (("glass RZ", GLASS, 2, {}), ("taylor 3D", TAYLOR_3D, 3, {}),
           (LAGGED, GLASS, 2, {"numerics.integrator": "lagged-midpoint"}),
-          ("glass RZ, leapfrog", GLASS, 2, LEAPFROG_SETS),
-          ("taylor 3D, leapfrog", TAYLOR_3D, 3, LEAPFROG_SETS))
+          ("glass RZ, midpoint", GLASS, 2, MIDPOINT_SETS),
+          ("taylor 3D, midpoint", TAYLOR_3D, 3, MIDPOINT_SETS))
 FULL_SIZES = {LAGGED: (1e5,)}
 QUICK_SIZES = {"glass RZ": (1e4, 1e5), "taylor 3D": (1e4,), LAGGED: (1e4,),
-               "glass RZ, leapfrog": (1e4, 1e5), "taylor 3D, leapfrog": (1e4,)}
+               "glass RZ, midpoint": (1e4, 1e5), "taylor 3D, midpoint": (1e4,)}
 THREADS = (1, 2)
 # The rate settles after a few steps (the neighbour lists are built on the first and then
 # reused within the skin); 1e6 particles take 10 to keep the full run within its budget.

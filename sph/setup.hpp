@@ -23,7 +23,8 @@ enum class GradientOrder { kLinear, kQuadratic };
 // oscillator it is Adams-Bashforth 2 (docs/solver.md, Time step), less stable than the midpoint.
 // kLeapfrog: kick-drift-kick with the material update between the two pair loops of its one
 // evaluation (sph/leapfrog.cpp); on an undamped oscillator it is the Stoermer-Verlet scheme
-// (stable to omega dt = 2, no growth).
+// (stable to omega dt = 2, no growth). The default: one evaluation a step at the midpoint's
+// accuracy and CFL (docs/solver.md, "Kick-drift-kick").
 enum class Integrator { kMidpoint, kLaggedMidpoint, kLeapfrog };
 
 struct Numerics {
@@ -60,7 +61,7 @@ struct Numerics {
   double xsph = 0.0;  // XSPH epsilon; 0 switches it off
   bool kernel_gradient_correction = true;
   DensityMode density = DensityMode::kContinuity;
-  Integrator integrator = Integrator::kMidpoint;
+  Integrator integrator = Integrator::kLeapfrog;
   double neighbour_skin = 0.2;    // skin as a fraction of h; lists reused within skin/2
   double dt_max = 1e30;           // s
   double dt_min = 1e-15;          // s; a vote below this is a dt collapse and stops the run
