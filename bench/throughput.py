@@ -185,7 +185,7 @@ def throughput_runs(args, binary) -> tuple[list[list], list[list]]:
     return rows, shares
 
 
-STAGES = ("neighbours", "sums", "material", "forces", "integrate", "health")
+STAGES = ("neighbours", "sums", "material", "forces", "integrate", "health", "dormancy")
 
 
 def max_position_difference(a: bc.RunResult, b: bc.RunResult) -> float:

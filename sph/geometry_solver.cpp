@@ -409,6 +409,7 @@ bool GeometrySolver<G>::quiet_row(const View& w, std::size_t j) const {
 
 template <class G>
 void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) {
+  StageTimer t(timers_, "dormancy");
   r.quiet.assign(n_owned_, 0);
   r.dormant.assign(n_owned_, 0);
   r.active.clear();
@@ -1152,7 +1153,7 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
   StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
   // state_n (the fields a step writes), also the rollback copy.
-  const Particles start = copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
+  const Particles start = timed_start_copy();
   for (;;) {
     if (!(dt >= setup_.numerics.dt_min)) {
       roll_back(start);
@@ -1277,7 +1278,7 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
   const bool healthy_at_start = all_rows_healthy_;
   StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
-  const Particles start = copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
+  const Particles start = timed_start_copy();
   const auto fail = [&] {
     predictor_rows_ = nullptr;
     roll_back(start);

@@ -477,6 +477,12 @@ class GeometrySolver final : public SolverCore {
   // eta = rho w, m / eta and 1 / eta of every row from its present density (sums(); again
   // before the leapfrog's forces, after the material update changed rho).
   void update_row_weights();
+  // The start-of-step copy (the integrator's state_n, also the rollback copy), timed as
+  // "integrate".
+  Particles timed_start_copy() {
+    StageTimer t(timers_, "integrate");
+    return copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
+  }
   // Lagged-midpoint: the quiet flags of the step's start state, which find_dormant needs for
   // the evaluation at the half state (the midpoint scheme has them in rates_n_.quiet).
   std::vector<std::uint8_t> start_quiet_;

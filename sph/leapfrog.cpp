@@ -17,9 +17,12 @@
 
 namespace sphimpact::sph {
 
-// v = v_h = v_n + dt/2 a_n, x_n+1 = x_n + dt (v_h + XSPH), every owned row (fixed particles:
-// a = 0). The XSPH term is the last evaluation's (rates_n_.dxdt holds it alone, see
-// keep_xsph_term): the drift comes before this step's sums.
+// v = v_h = v_n + dt/2 a_n, x_n+1 = x_n + dt (v_h + XSPH) (fixed particles: a = 0). The XSPH
+// term is the last evaluation's (rates_n_.dxdt holds it alone, see keep_xsph_term): the drift
+// comes before this step's sums. Only the rows the last force loop computed: a row dormant
+// there has a = 0 and no XSPH term, so v_h = v_n, and it keeps x_n as the midpoint keeps its
+// dormant rows (its quiet velocity, below 1e-20 of c, frozen). The rows drifted are the ones
+// the next tests of dormancy look at again (rows_written_).
 template <class G>
 void GeometrySolver<G>::leapfrog_drift(const Particles& start, double dt) {
   StageTimer t(timers_, "integrate");
@@ -29,8 +32,11 @@ void GeometrySolver<G>::leapfrog_drift(const Particles& start, double dt) {
   const double* a0 = rates_n_.dvdt.data();
   const double* xsph0 = rates_n_.dxdt.data();
   if (rows_written_.size() != n_owned_) rows_written_.assign(n_owned_, 1);
-#pragma omp parallel for schedule(static) if (n_owned_ >= kMinParallelParticles)
-  for (std::size_t i = 0; i < n_owned_; ++i) {
+  const std::vector<std::uint32_t>& rows = rates_n_.active;
+  const std::size_t n_rows = rows.size();
+#pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
+  for (std::size_t n = 0; n < n_rows; ++n) {
+    const std::size_t i = rows[n];
     rows_written_[i] = 1;
     for (std::size_t a = i * D; a < (i + 1) * D; ++a) {
       w.v[a] = v0[a] + 0.5 * dt * a0[a];
@@ -60,16 +66,19 @@ void GeometrySolver<G>::keep_xsph_term(Rates& r) {
 // computation would. Only the rows the sums computed can have been stressed, so they wake their
 // listed neighbours (scatter; lists of owned pairs are symmetric), and each dormant row tests
 // itself and its ghost neighbours (which sort last). Rows only ever join: a dormant row's rates
-// were zeroed before the sums (Rates::reset).
+// were zeroed before the sums (Rates::reset). Flags are tested again where the state may have
+// changed since find_dormant (rows_written_: the drifted rows, whose v* differs where a_n is
+// not 0, and the rows the law wrote) and on the ghosts (refreshed).
 template <class G>
 void GeometrySolver<G>::wake_for_forces(Rates& r) {
   if (r.n_dormant == 0) return;
+  StageTimer t(timers_, "dormancy");
   View w = view();
   const std::size_t n_rows = p_.size();
   const bool threads = n_owned_ >= kMinParallelParticles;
 #pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
   for (std::size_t j = 0; j < n_rows; ++j)
-    quiet_rows_[j] = quiet_row(w, j);
+    if (j >= n_owned_ || rows_written_[j]) quiet_rows_[j] = quiet_row(w, j);
   const std::size_t n_active = r.active.size();
   // Dynamic: the computed rows cluster in index ranges (find_dormant's scatter).
 #pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
@@ -122,6 +131,10 @@ void GeometrySolver<G>::leapfrog_evaluation(const Particles& start, double dt) {
   }
   if (setup_.numerics.density == DensityMode::kSummation) density_by_summation();
   material_update(start, r, dt);
+  // The rows the law wrote (the sums' active ones): the force loop recomputes their stress
+  // terms, wake_for_forces their quiet flags. The drifted rows are flagged already.
+  for (const std::uint32_t i : r.active)
+    rows_written_[i] = 1;
   {
     StageTimer t(timers_, "integrate");
     View w = view();
@@ -178,10 +191,11 @@ StepReport GeometrySolver<G>::step_leapfrog(double dt_cap) {
   }
   StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
-  const Particles start = copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
+  const bool healthy_at_start = all_rows_healthy_;  // a rolled-back attempt may not keep it
+  const Particles start = timed_start_copy();
   const auto fail = [&] {
     roll_back(start);
-    all_rows_healthy_ = false;
+    all_rows_healthy_ = healthy_at_start;
   };
   for (;;) {
     if (!(dt >= setup_.numerics.dt_min)) {
@@ -193,7 +207,9 @@ StepReport GeometrySolver<G>::step_leapfrog(double dt_cap) {
       leapfrog_drift(start, dt);
       leapfrog_evaluation(start, dt);
       leapfrog_kick(start, dt);
-      all_rows_healthy_ = false;  // every row changed: the full check
+      // The rows a step can change: drifted (active in the last force loop) or computed now.
+      // The others end bit for bit as they started (every rate they add is 0).
+      list_changed_rows(rates_n_.active);
       rejected = checked_end_state(start, dt, report);
     } catch (...) {
       fail();
