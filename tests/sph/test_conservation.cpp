@@ -257,29 +257,36 @@ TEST_CASE("lagged-midpoint integrator: energy error is second order in the time 
 
 // The scheme carries the last half step's rates: restore() with them continues bit for bit;
 // without them it starts its scheme afresh, and the result differs (so they are needed).
+// Solver `s` on colliding blocks in geometry g: 15 steps, the state and its carried arrays (as
+// many as `n_carried`), 15 more; restored from them, 15 steps give the same time, steps,
+// boundary work and particles bit for bit; restored without them, different particles.
+namespace {
+void check_restore_with_carried(sph::Geometry g, const sph::SolverSetup& s, std::size_t n_carried) {
+  sph::Solver solver(s, colliding_blocks(g, {16, 12, 1}));
+  run(solver, 15);
+  const sph::Particles state = std::as_const(solver).particles();
+  const auto clock = solver.clock();
+  const auto carried = solver.carried();
+  REQUIRE(carried.size() == n_carried);
+  run(solver, 15);
+  auto restored = sph::Solver::restore(s, state, clock, carried);
+  run(restored, 15);
+  CHECK(restored.time() == solver.time());
+  CHECK(restored.steps() == solver.steps());
+  CHECK(restored.totals().boundary_work == solver.totals().boundary_work);
+  CHECK(bit_identical(std::as_const(solver).particles(), std::as_const(restored).particles()));
+  auto afresh = sph::Solver::restore(s, state, clock);
+  run(afresh, 15);
+  CHECK_FALSE(bit_identical(std::as_const(solver).particles(), std::as_const(afresh).particles()));
+}
+}  // namespace
+
 TEST_CASE("lagged-midpoint integrator: restore() with the carried rates continues bit-identically",
           "[conservation][restart][integrator]") {
-  const auto lin = sph::GradientOrder::kLinear;
   const auto lag = sph::Integrator::kLaggedMidpoint;
-  for (auto g : {sph::Geometry::kPlane2D, sph::Geometry::kAxisymmetric2D}) {
-    const auto s = setup(g, false, lin, 0.0, lag);
-    sph::Solver solver(s, colliding_blocks(g, {16, 12, 1}));
-    run(solver, 15);
-    const sph::Particles state = std::as_const(solver).particles();
-    const auto clock = solver.clock();
-    const auto carried = solver.carried();
-    REQUIRE(!carried.empty());
-    run(solver, 15);
-    auto restored = sph::Solver::restore(s, state, clock, carried);
-    run(restored, 15);
-    CHECK(restored.time() == solver.time());
-    CHECK(restored.steps() == solver.steps());
-    CHECK(bit_identical(std::as_const(solver).particles(), std::as_const(restored).particles()));
-    auto afresh = sph::Solver::restore(s, state, clock);
-    run(afresh, 15);
-    CHECK_FALSE(
-        bit_identical(std::as_const(solver).particles(), std::as_const(afresh).particles()));
-  }
+  for (auto g : {sph::Geometry::kPlane2D, sph::Geometry::kAxisymmetric2D})
+    check_restore_with_carried(g, setup(g, false, sph::GradientOrder::kLinear, 0.0, lag),
+                               8);  // dx, v, rho, e, h rates, grad v, Balsara, dormant
 }
 
 // Not run in CI: the energy drift of the two integrators against the CFL number for the
@@ -368,28 +375,9 @@ TEST_CASE("leapfrog integrator: energy error is second order in the time step",
 // (at v_n instead of the predicted v*), and the result differs.
 TEST_CASE("leapfrog integrator: restore() with the carried rates continues bit-identically",
           "[conservation][restart][integrator][leapfrog]") {
-  const auto lin = sph::GradientOrder::kLinear;
   const auto lf = sph::Integrator::kLeapfrog;
-  for (auto g : {sph::Geometry::kPlane2D, sph::Geometry::kAxisymmetric2D}) {
-    const auto s = setup(g, false, lin, 0.0, lf);
-    sph::Solver solver(s, colliding_blocks(g, {16, 12, 1}));
-    run(solver, 15);
-    const sph::Particles state = std::as_const(solver).particles();
-    const auto clock = solver.clock();
-    const auto carried = solver.carried();
-    REQUIRE(carried.size() == 3);
-    run(solver, 15);
-    auto restored = sph::Solver::restore(s, state, clock, carried);
-    run(restored, 15);
-    CHECK(restored.time() == solver.time());
-    CHECK(restored.steps() == solver.steps());
-    CHECK(restored.totals().boundary_work == solver.totals().boundary_work);
-    CHECK(bit_identical(std::as_const(solver).particles(), std::as_const(restored).particles()));
-    auto afresh = sph::Solver::restore(s, state, clock);
-    run(afresh, 15);
-    CHECK_FALSE(
-        bit_identical(std::as_const(solver).particles(), std::as_const(afresh).particles()));
-  }
+  for (auto g : {sph::Geometry::kPlane2D, sph::Geometry::kAxisymmetric2D})
+    check_restore_with_carried(g, setup(g, false, sph::GradientOrder::kLinear, 0.0, lf), 3);
 }
 
 TEST_CASE("leapfrog integrator: bit-identical on 1 and 2 threads",
