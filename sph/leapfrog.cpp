@@ -63,12 +63,13 @@ void GeometrySolver<G>::keep_xsph_term(Rates& r) {
 // quiet neighbours; the material update has since stressed the rows next to the stirred ones,
 // and v* replaced v_h. A row stays dormant for the forces only if it and every listed row are
 // still quiet; the others join the active list, so the force loop computes them as the full
-// computation would. Only the rows the sums computed can have been stressed, so they wake their
-// listed neighbours (scatter; lists of owned pairs are symmetric), and each dormant row tests
-// itself and its ghost neighbours (which sort last). Rows only ever join: a dormant row's rates
-// were zeroed before the sums (Rates::reset). Flags are tested again where the state may have
-// changed since find_dormant (rows_written_: the drifted rows, whose v* differs where a_n is
-// not 0, and the rows the law wrote) and on the ghosts (refreshed).
+// computation would. Flags are tested again where the state may have changed since
+// find_dormant: rows_written_ (the drifted rows, whose v* differs where a_n is not 0, and the
+// rows the law wrote) and the ghosts (refreshed). The owned rows among them that are stirred
+// now wake their listed neighbours (scatter; lists of owned pairs are symmetric); every other
+// owned row is as find_dormant saw it. Each dormant row then tests itself and its ghost
+// neighbours (which sort last). Rows only ever join: a dormant row's rates were zeroed before
+// the sums (Rates::reset).
 template <class G>
 void GeometrySolver<G>::wake_for_forces(Rates& r) {
   if (r.n_dormant == 0) return;
@@ -79,12 +80,10 @@ void GeometrySolver<G>::wake_for_forces(Rates& r) {
 #pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
   for (std::size_t j = 0; j < n_rows; ++j)
     if (j >= n_owned_ || rows_written_[j]) quiet_rows_[j] = quiet_row(w, j);
-  const std::size_t n_active = r.active.size();
-  // Dynamic: the computed rows cluster in index ranges (find_dormant's scatter).
+      // Dynamic: the written rows cluster in index ranges (find_dormant's scatter).
 #pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
-  for (std::size_t k = 0; k < n_active; ++k) {
-    const std::uint32_t j = r.active[k];
-    if (quiet_rows_[j]) continue;
+  for (std::size_t j = 0; j < n_owned_; ++j) {
+    if (!rows_written_[j] || quiet_rows_[j]) continue;
     for (const std::uint32_t i : nl_.of(j))
       if (i < n_owned_)
         std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
