@@ -230,29 +230,39 @@ TEST_CASE("restore() continues bit-identically", "[conservation][restart]") {
   }
 }
 
+namespace {
+// The colliding blocks in the four geometries with the default numerics (check_conservation).
+void check_conservation_all_geometries(sph::Integrator integrator) {
+  const auto lin = sph::GradientOrder::kLinear;
+  check_conservation(sph::Geometry::kLine1D, {40, 1, 1}, false, lin, 0.0, integrator);
+  check_conservation(sph::Geometry::kPlane2D, {20, 15, 1}, false, lin, 0.0, integrator);
+  check_conservation(sph::Geometry::kAxisymmetric2D, {10, 15, 1}, false, lin, 0.0, integrator);
+  check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, false, lin, 0.0, integrator);
+}
+
+// 2D colliding blocks: the energy error at CFL cfl / 2 is below a third of that at cfl (a
+// quarter for second order).
+void check_energy_second_order(sph::Integrator integrator, double cfl) {
+  const auto lin = sph::GradientOrder::kLinear;
+  const auto g = sph::Geometry::kPlane2D;
+  const double e1 =
+      collide(g, {20, 15, 1}, kImpactTime, cfl, false, lin, 0.0, integrator).energy_over_ke;
+  const double e2 =
+      collide(g, {20, 15, 1}, kImpactTime, cfl / 2, false, lin, 0.0, integrator).energy_over_ke;
+  CHECK(std::abs(e2) < std::abs(e1) / 3.0);
+}
+}  // namespace
+
 // The lagged-midpoint integrator: the same pair terms, so momentum to round-off; energy to its
 // accuracy, with the midpoint's bound (0.5% of KE at CFL 0.3, chosen before the run).
 TEST_CASE("lagged-midpoint integrator: momentum to round-off and energy, all geometries",
           "[conservation][integrator]") {
-  const auto lin = sph::GradientOrder::kLinear;
-  const auto lag = sph::Integrator::kLaggedMidpoint;
-  check_conservation(sph::Geometry::kLine1D, {40, 1, 1}, false, lin, 0.0, lag);
-  check_conservation(sph::Geometry::kPlane2D, {20, 15, 1}, false, lin, 0.0, lag);
-  check_conservation(sph::Geometry::kAxisymmetric2D, {10, 15, 1}, false, lin, 0.0, lag);
-  check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, false, lin, 0.0, lag);
+  check_conservation_all_geometries(sph::Integrator::kLaggedMidpoint);
 }
 
 TEST_CASE("lagged-midpoint integrator: energy error is second order in the time step",
           "[conservation][integrator]") {
-  const auto lin = sph::GradientOrder::kLinear;
-  const auto lag = sph::Integrator::kLaggedMidpoint;
-  const double e1 =
-      collide(sph::Geometry::kPlane2D, {20, 15, 1}, kImpactTime, 0.3, false, lin, 0.0, lag)
-          .energy_over_ke;
-  const double e2 =
-      collide(sph::Geometry::kPlane2D, {20, 15, 1}, kImpactTime, 0.15, false, lin, 0.0, lag)
-          .energy_over_ke;
-  CHECK(std::abs(e2) < std::abs(e1) / 3.0);
+  check_energy_second_order(sph::Integrator::kLaggedMidpoint, 0.3);
 }
 
 // The scheme carries the last half step's rates: restore() with them continues bit for bit;
@@ -318,12 +328,12 @@ TEST_CASE("integrators: energy drift against CFL", "[.][integrator-scan]") {
       }
 }
 
-TEST_CASE("lagged-midpoint integrator: bit-identical on 1 and 2 threads",
-          "[conservation][threads][integrator]") {
+namespace {
+// 2D colliding blocks, 20 steps on 1 and on 2 threads: the same time and particles bit for bit.
+void check_same_on_1_and_2_threads(sph::Integrator integrator) {
   const auto g = sph::Geometry::kPlane2D;
   const auto initial = colliding_blocks(g, {40, 30, 1});  // 2400 particles: loops go parallel
-  const auto s =
-      setup(g, false, sph::GradientOrder::kLinear, 0.0, sph::Integrator::kLaggedMidpoint);
+  const auto s = setup(g, false, sph::GradientOrder::kLinear, 0.0, integrator);
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   sph::Solver one(s, initial);
@@ -335,6 +345,12 @@ TEST_CASE("lagged-midpoint integrator: bit-identical on 1 and 2 threads",
   CHECK(one.time() == two.time());
   CHECK(bit_identical(std::as_const(one).particles(), std::as_const(two).particles()));
 }
+}  // namespace
+
+TEST_CASE("lagged-midpoint integrator: bit-identical on 1 and 2 threads",
+          "[conservation][threads][integrator]") {
+  check_same_on_1_and_2_threads(sph::Integrator::kLaggedMidpoint);
+}
 
 // The leapfrog (kick-drift-kick) integrator: the same pair terms, so momentum to round-off;
 // energy within the midpoint's bound (0.5% of KE at CFL 0.3, chosen before the run), also on
@@ -343,12 +359,9 @@ TEST_CASE("lagged-midpoint integrator: bit-identical on 1 and 2 threads",
 // (docs/solver.md): the leapfrog is stable on the imaginary axis.
 TEST_CASE("leapfrog integrator: momentum to round-off and energy, all geometries",
           "[conservation][integrator][leapfrog]") {
-  const auto lin = sph::GradientOrder::kLinear, q = sph::GradientOrder::kQuadratic;
+  const auto q = sph::GradientOrder::kQuadratic;
   const auto lf = sph::Integrator::kLeapfrog;
-  check_conservation(sph::Geometry::kLine1D, {40, 1, 1}, false, lin, 0.0, lf);
-  check_conservation(sph::Geometry::kPlane2D, {20, 15, 1}, false, lin, 0.0, lf);
-  check_conservation(sph::Geometry::kAxisymmetric2D, {10, 15, 1}, false, lin, 0.0, lf);
-  check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, false, lin, 0.0, lf);
+  check_conservation_all_geometries(lf);
   check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, true, q, 0.0, lf);
   check_conservation(sph::Geometry::kAxisymmetric2D, {10, 15, 1}, true, q, 1.0, lf);
   check_conservation(sph::Geometry::kCartesian3D, {8, 8, 8}, true, q, 1.0, lf);
@@ -359,15 +372,7 @@ TEST_CASE("leapfrog integrator: momentum to round-off and energy, all geometries
 // [integrator-scan] case prints the table), so halving 0.3 says nothing about the order.
 TEST_CASE("leapfrog integrator: energy error is second order in the time step",
           "[conservation][integrator][leapfrog]") {
-  const auto lin = sph::GradientOrder::kLinear;
-  const auto lf = sph::Integrator::kLeapfrog;
-  const double e1 =
-      collide(sph::Geometry::kPlane2D, {20, 15, 1}, kImpactTime, 0.05, false, lin, 0.0, lf)
-          .energy_over_ke;
-  const double e2 =
-      collide(sph::Geometry::kPlane2D, {20, 15, 1}, kImpactTime, 0.025, false, lin, 0.0, lf)
-          .energy_over_ke;
-  CHECK(std::abs(e2) < std::abs(e1) / 3.0);
+  check_energy_second_order(sph::Integrator::kLeapfrog, 0.05);
 }
 
 // The leapfrog carries the last evaluation's acceleration, energy rate and boundary power:
@@ -382,19 +387,7 @@ TEST_CASE("leapfrog integrator: restore() with the carried rates continues bit-i
 
 TEST_CASE("leapfrog integrator: bit-identical on 1 and 2 threads",
           "[conservation][threads][integrator][leapfrog]") {
-  const auto g = sph::Geometry::kPlane2D;
-  const auto initial = colliding_blocks(g, {40, 30, 1});  // 2400 particles: loops go parallel
-  const auto s = setup(g, false, sph::GradientOrder::kLinear, 0.0, sph::Integrator::kLeapfrog);
-  const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  sph::Solver one(s, initial);
-  run(one, 20);
-  omp_set_num_threads(2);
-  sph::Solver two(s, initial);
-  run(two, 20);
-  omp_set_num_threads(saved);
-  CHECK(one.time() == two.time());
-  CHECK(bit_identical(std::as_const(one).particles(), std::as_const(two).particles()));
+  check_same_on_1_and_2_threads(sph::Integrator::kLeapfrog);
 }
 
 // XSPH and adaptive h with the leapfrog: the drift takes the last evaluation's XSPH term, which
