@@ -78,9 +78,10 @@ void GeometrySolver<G>::wake_for_forces(Rates& r) {
   const std::size_t n_rows = p_.size();
   const bool threads = n_owned_ >= kMinParallelParticles;
 #pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
-  for (std::size_t j = 0; j < n_rows; ++j)
+  for (std::size_t j = 0; j < n_rows; ++j) {
     if (j >= n_owned_ || rows_written_[j]) quiet_rows_[j] = quiet_row(w, j);
-      // Dynamic: the written rows cluster in index ranges (find_dormant's scatter).
+  }
+  // Dynamic: the written rows cluster in index ranges (find_dormant's scatter).
 #pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
   for (std::size_t j = 0; j < n_owned_; ++j) {
     if (!rows_written_[j] || quiet_rows_[j]) continue;
