@@ -410,17 +410,15 @@ bool GeometrySolver<G>::quiet_row(const View& w, std::size_t j) const {
 template <class G>
 void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) {
   StageTimer t(timers_, "dormancy");
+  if (!dormancy_applies()) {
+    r.set_all_active(n_owned_);
+    last_dormant_ = 0;
+    return;
+  }
   r.quiet.assign(n_owned_, 0);
   r.dormant.assign(n_owned_, 0);
   r.active.clear();
   r.n_dormant = 0;
-  if (!dormancy_applies()) {
-    r.active.resize(n_owned_);
-    for (std::size_t i = 0; i < n_owned_; ++i)
-      r.active[i] = std::uint32_t(i);
-    last_dormant_ = 0;
-    return;
-  }
   View w = view();
   const std::size_t n_rows = p_.size();
   quiet_rows_.resize(n_rows);
@@ -1379,12 +1377,7 @@ void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
     if (setup_.numerics.xsph != 0.0) take("dxdt", r.dxdt, D);  // else 0: no XSPH term
     // Every row counts as active and written: the next reset of these rates clears whatever
     // the next evaluation finds dormant.
-    r.dormant.assign(n_owned_, 0);
-    r.quiet.assign(n_owned_, 0);
-    r.active.resize(n_owned_);
-    for (std::size_t i = 0; i < n_owned_; ++i)
-      r.active[i] = std::uint32_t(i);
-    r.n_dormant = 0;
+    r.set_all_active(n_owned_);
     rates_valid_ = true;
     rates_at_start_ = false;
     return;

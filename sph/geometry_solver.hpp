@@ -215,6 +215,15 @@ class GeometrySolver final : public SolverCore {
     // zero already, so only rows written before and dormant now are cleared, a cost that
     // follows the active rows rather than all rows. Active rows are overwritten by sums() and
     // forces() (dhdt and balsara exist only where used: with_dhdt, with_balsara).
+    // No row dormant or quiet: every one of the n owned rows active.
+    void set_all_active(std::size_t n) {
+      quiet.assign(n, 0);
+      dormant.assign(n, 0);
+      active.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        active[i] = std::uint32_t(i);
+      n_dormant = 0;
+    }
     void reset(std::size_t n) {
       if (dxdt.size() != n * D) return resize(n);
       for (const std::uint32_t i : written) {

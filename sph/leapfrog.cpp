@@ -30,7 +30,7 @@ void GeometrySolver<G>::leapfrog_drift(const Particles& start, double dt) {
   const double* x0 = start.real("position").data();
   const double* v0 = start.real("velocity").data();
   const double* a0 = rates_n_.dvdt.data();
-  const double* xsph0 = rates_n_.dxdt.data();
+  const double* xsph0 = setup_.numerics.xsph != 0.0 ? rates_n_.dxdt.data() : nullptr;
   if (rows_written_.size() != n_owned_) rows_written_.assign(n_owned_, 1);
   const std::vector<std::uint32_t>& rows = rates_n_.active;
   const std::size_t n_rows = rows.size();
@@ -40,15 +40,17 @@ void GeometrySolver<G>::leapfrog_drift(const Particles& start, double dt) {
     rows_written_[i] = 1;
     for (std::size_t a = i * D; a < (i + 1) * D; ++a) {
       w.v[a] = v0[a] + 0.5 * dt * a0[a];
-      w.x[a] = x0[a] + dt * (w.v[a] + xsph0[a]);
+      w.x[a] = x0[a] + dt * (xsph0 ? w.v[a] + xsph0[a] : w.v[a]);
     }
   }
 }
 
 // sums() gives dx/dt = v + XSPH for the active rows; the leapfrog drifts with its own v_h, so
-// it keeps the XSPH term alone (exactly 0 without XSPH: v - v). Dormant rows have dx/dt = 0.
+// it keeps the XSPH term alone. Dormant rows have dx/dt = 0. Without XSPH the drift does not
+// read dx/dt at all, so nothing to do.
 template <class G>
 void GeometrySolver<G>::keep_xsph_term(Rates& r) {
+  if (setup_.numerics.xsph == 0.0) return;
   const double* v = p_.real("velocity").data();
   const std::size_t n_active = r.active.size();
 #pragma omp parallel for schedule(static) if (n_active >= kMinParallelParticles)
