@@ -269,7 +269,8 @@ void GeometrySolver<G>::prepare_neighbours() {
   }
   const double skin = setup_.numerics.neighbour_skin * h_max();
   make_ghosts(interaction + skin);
-  nl_.build(p_.real("position"), p_.size(), n_owned_, interaction + skin);
+  // Only the rows whose list can have changed are searched again (NeighbourList::update).
+  nl_.update(p_.real("position"), p_.size(), n_owned_, interaction + skin, ghost_source_);
 }
 
 // Ghosts of every particle (owned or ghost already made, so corners get ghosts of ghosts)
@@ -301,27 +302,40 @@ void GeometrySolver<G>::refresh_ghosts() {
   const std::size_t ng = std::min(ghost_source_.size(), p_.size() - n_owned_);
   ghost_active_.assign(ng, 1);
   if (ng == 0) return;
-  auto copy_row = [](auto& field, std::size_t src, std::size_t dst) {
+  // Field by field, each a loop over the ghosts: row by row, the walk over ~30 fields cost
+  // ~500 ns a ghost, 4% of the glass run's first microseconds.
+  const auto copy_rows = [&](auto& field, std::size_t g0, std::size_t g1) {
     const std::size_t nc = field.components();
-    for (std::size_t c = 0; c < nc; ++c)
-      field.data[dst * nc + c] = field.data[src * nc + c];
+    auto* data = field.data.data();
+    for (std::size_t g = g0; g < g1; ++g) {
+      const std::size_t dst = n_owned_ + g, src = ghost_source_[g];
+      for (std::size_t c = 0; c < nc; ++c)
+        data[dst * nc + c] = data[src * nc + c];
+    }
   };
   // Plane by plane in creation order: a ghost of a ghost (a corner, e.g. the RZ axis and a
   // wall) reads a finished, already mirrored row of an earlier plane.
   // Ghosts of one plane only read rows made before that plane's, so each plane's block of ghost
   // rows is filled in parallel.
   View w = view();  // no resize below: the pointers stay valid
+  auto& reals = p_.real_fields();
+  auto& ints = p_.int_fields();
+  const std::size_t n_fields = reals.size() + ints.size();
   for (std::size_t g0 = 0; g0 < ng;) {
     std::size_t g1 = g0;
     while (g1 < ng && ghost_plane_[g1] == ghost_plane_[g0])
       ++g1;
-#pragma omp parallel for schedule(static) if (g1 - g0 >= kMinParallelParticles)
+    const bool threads = g1 - g0 >= kMinParallelParticles;
+#pragma omp parallel for schedule(dynamic, 1) if (threads)
+    for (std::size_t f = 0; f < n_fields; ++f) {
+      if (f < reals.size())
+        copy_rows(reals[f], g0, g1);
+      else
+        copy_rows(ints[f - reals.size()], g0, g1);
+    }
+#pragma omp parallel for schedule(static) if (threads)
     for (std::size_t g = g0; g < g1; ++g) {
       const std::size_t i = n_owned_ + g, src = ghost_source_[g];
-      for (auto& f : p_.real_fields())
-        copy_row(f, src, i);
-      for (auto& f : p_.int_fields())
-        copy_row(f, src, i);
       const auto& pl = planes_[std::size_t(ghost_plane_[g])];
       // Judged on the source row before mirroring; a ghost of an inactive ghost is inactive.
       const bool parent_active = src < n_owned_ || ghost_active_[src - n_owned_];

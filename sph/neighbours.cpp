@@ -21,16 +21,83 @@ constexpr double kSpareFactor = 1.05;  // buffer size over the previous list's m
 // the centred bound would gain nothing: the bound about 0 alone is used.
 constexpr std::size_t kMaxMirrorsForCentring = 4;
 
-// Searches queries [lo, hi) into buf (sorted per query); counts[i + 1] = query i's length.
+// Rows searched on threads, each thread a contiguous block of rows into its own flat buffer
+// (no per-particle vectors: the temporaries are one copy of the lists, not a heap block per
+// particle, part of the 1 KB per particle budget).
+struct SearchBlocks {
+  std::vector<std::vector<std::uint32_t>> blocks;  // per thread
+  std::vector<std::size_t> counts;                 // counts[k + 1]: row k's list length
+  std::size_t threads = 1;
+};
+
+// Searches rows[0, n) (rows == nullptr: the rows 0 .. n - 1) within sqrt(r2), each list sorted;
+// the buffers are sized for per_query entries a row.
 template <int D>
-void search_block(const detail::SlabTrees<D>& trees, const double* x, std::size_t lo,
-                  std::size_t hi, double r2, std::vector<std::uint32_t>& buf, std::size_t* counts) {
-  for (std::size_t i = lo; i < hi; ++i) {
-    const std::size_t begin = buf.size();
-    trees.query(x + i * D, r2, std::uint32_t(i), buf);
-    std::sort(buf.begin() + std::ptrdiff_t(begin), buf.end());
-    counts[i + 1] = buf.size() - begin;
+SearchBlocks search_rows(const detail::SlabTrees<D>& trees, const double* x,
+                         const std::uint32_t* rows, std::size_t n, double r2, int n_threads,
+                         double per_query) {
+  SearchBlocks out;
+  out.blocks.resize(std::size_t(n_threads));
+  out.counts.assign(n + 1, 0);
+#pragma omp parallel num_threads(n_threads)
+  {
+    const std::size_t t = std::size_t(omp_get_thread_num());
+#pragma omp single
+    out.threads = std::size_t(omp_get_num_threads());
+    const std::size_t lo = n * t / out.threads, hi = n * (t + 1) / out.threads;
+    auto& buf = out.blocks[t];
+    buf.reserve(std::size_t(per_query * double(hi - lo)));
+    for (std::size_t k = lo; k < hi; ++k) {
+      const std::uint32_t i = rows ? rows[k] : std::uint32_t(k);
+      const std::size_t begin = buf.size();
+      trees.query(x + std::size_t(i) * D, r2, i, buf);
+      std::sort(buf.begin() + std::ptrdiff_t(begin), buf.end());
+      out.counts[k + 1] = buf.size() - begin;
+    }
   }
+  return out;
+}
+
+// The searched lists as one CSR list: offsets (n + 1, prefix sums of the counts) and indices,
+// the blocks freed as they are copied.
+void gather(SearchBlocks& s, std::vector<std::size_t>& offsets,
+            std::vector<std::uint32_t>& indices) {
+  const std::size_t n = s.counts.size() - 1, nt = s.threads;
+  std::vector<std::size_t> block_base(nt + 1, 0);
+  for (std::size_t b = 0; b < nt; ++b)
+    block_base[b + 1] = block_base[b] + s.blocks[b].size();
+  offsets.resize(n + 1);
+  offsets[0] = 0;
+  indices.resize(block_base[nt]);
+#pragma omp parallel for schedule(static, 1) num_threads(int(nt))
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    std::size_t end = block_base[t];
+    for (std::size_t k = lo; k < hi; ++k)
+      offsets[k + 1] = end += s.counts[k + 1];
+    std::copy(s.blocks[t].begin(), s.blocks[t].end(),
+              indices.begin() + std::ptrdiff_t(block_base[t]));
+    std::vector<std::uint32_t>().swap(s.blocks[t]);
+  }
+}
+
+// A CSR list of some rows (ascending), as gather() leaves it.
+struct RowLists {
+  std::vector<std::uint32_t> rows;
+  std::vector<std::size_t> offsets;
+  std::vector<std::uint32_t> indices;
+};
+
+template <int D>
+RowLists search_and_gather(const detail::SlabTrees<D>& trees, const double* x,
+                           std::vector<std::uint32_t> rows, double r2, int n_threads,
+                           double per_query) {
+  RowLists out;
+  out.rows = std::move(rows);
+  SearchBlocks s =
+      search_rows<D>(trees, x, out.rows.data(), out.rows.size(), r2, n_threads, per_query);
+  gather(s, out.offsets, out.indices);
+  return out;
 }
 
 }  // namespace
@@ -39,52 +106,131 @@ template <int D>
 void NeighbourList<D>::build(const std::vector<double>& positions, std::size_t n_points,
                              std::size_t n_query, double radius) {
   if (n_points > std::size_t(UINT32_MAX)) throw std::length_error("too many particles");
-  // Each thread searches one contiguous block of queries into its own flat buffer; the blocks
-  // are then copied in order (prefix sum of their lengths), one block per thread. No
-  // per-particle vectors: the temporary is one copy of the list, not a heap block per particle
-  // (part of the 1 KB per particle budget), which is also why the list's storage is freed
-  // before the search rather than reused. The previous list's mean length sizes the buffers.
+  // The list's storage is freed before the search rather than reused, and the trees before the
+  // list is allocated: the peak is the search buffers plus the list. The previous list's mean
+  // length sizes the buffers.
   const double per_query =
       indices_.empty() ? 0.0 : kSpareFactor * double(indices_.size()) / double(size());
   std::vector<std::uint32_t>().swap(indices_);
-  offsets_.resize(n_query + 1);
-  offsets_[0] = 0;
-  built_at_.resize(n_query * D);
   const int n_threads = n_query >= kMinParallelQueries ? omp_get_max_threads() : 1;
-  const std::size_t slots = std::size_t(n_threads);
-  std::vector<std::vector<std::uint32_t>> blocks(slots);
-  std::vector<std::size_t> block_base(slots + 1, 0);
   const double* x = positions.data();
-  std::size_t nt = 1;
-  {  // The trees are freed before the list is allocated: the peak is the blocks plus the list.
+  SearchBlocks s;
+  {
     const detail::SlabTrees<D> trees(x, n_points, n_threads, kLeafSize);
-#pragma omp parallel num_threads(n_threads)
-    {
-      const std::size_t t = std::size_t(omp_get_thread_num());
-#pragma omp single
-      nt = std::size_t(omp_get_num_threads());
-      const std::size_t lo = n_query * t / nt, hi = n_query * (t + 1) / nt;
-      auto& buf = blocks[t];
-      buf.reserve(std::size_t(per_query * double(hi - lo)));
-      search_block<D>(trees, x, lo, hi, radius * radius, buf, offsets_.data());
-      std::copy(x + lo * D, x + hi * D, built_at_.begin() + std::ptrdiff_t(lo * D));
-    }
+    s = search_rows<D>(trees, x, nullptr, n_query, radius * radius, n_threads, per_query);
   }
-  for (std::size_t b = 0; b < nt; ++b)
-    block_base[b + 1] = block_base[b] + blocks[b].size();
-  indices_.resize(block_base[nt]);
-#pragma omp parallel for schedule(static, 1) num_threads(int(nt))
-  for (std::size_t t = 0; t < nt; ++t) {
-    const std::size_t lo = n_query * t / nt, hi = n_query * (t + 1) / nt;
-    std::size_t end = block_base[t];
-    for (std::size_t i = lo; i < hi; ++i)
-      offsets_[i + 1] = end += offsets_[i + 1];
-    std::copy(blocks[t].begin(), blocks[t].end(), indices_.begin() + std::ptrdiff_t(block_base[t]));
-    std::vector<std::uint32_t>().swap(blocks[t]);
-  }
+  gather(s, offsets_, indices_);
+  built_at_.assign(x, x + n_query * D);
   n_points_ = n_points;
   radius_ = radius;
+  searched_ = n_query;
   valid_ = true;
+}
+
+// Why the kept lists are complete: say row i keeps its list, searched at an earlier build or
+// update t_a, and point j (a row or a ghost) is within the radius of i now. Row i is static (it
+// has not moved at any update since t_a, or it would have been searched) and no point that moved
+// is within the radius of it now, so j did not move at this update. Let t_m be the last update
+// at which j moved (the first build if none): j has been where it is now at every update since
+// t_m, and so has i since t_a. If t_m > t_a, i would have been within the radius of j, a point
+// that moved, at t_m, and searched then; so t_m <= t_a, j was where it is now at t_a (a ghost
+// under another number), and i's search found it. For a ghost j, i's list then holds a ghost
+// and i is searched now: a kept row has no ghost within the radius.
+template <int D>
+void NeighbourList<D>::update(const std::vector<double>& positions, std::size_t n_points,
+                              std::size_t n_query, double radius,
+                              const std::vector<std::uint32_t>& ghost_source) {
+  if (!valid_ || n_query != size() || radius != radius_ || ghost_source.size() < n_points - n_query)
+    return build(positions, n_points, n_query, radius);
+  if (n_points > std::size_t(UINT32_MAX)) throw std::length_error("too many particles");
+  const double* x = positions.data();
+  const bool threads = n_query >= kMinParallelQueries;
+  // What each row takes: its kept list, or the first or second search's.
+  enum : std::uint8_t { kKept, kFirst, kSecond };
+  std::vector<std::uint8_t> source(n_query);
+  std::vector<std::uint8_t> moved(n_points);
+  std::size_t n_moved = 0;
+#pragma omp parallel for reduction(+ : n_moved) if (threads)
+  for (std::size_t i = 0; i < n_query; ++i) {
+    bool m = false;
+    for (std::size_t a = 0; a < std::size_t(D); ++a)
+      m = m || x[i * D + a] != built_at_[i * D + a];
+    const bool lists_ghost = count(i) > 0 && indices_[offsets_[i + 1] - 1] >= n_query;
+    moved[i] = m;
+    source[i] = m || lists_ghost ? kFirst : kKept;
+    n_moved += m;
+  }
+  if (n_moved == n_query) return build(positions, n_points, n_query, radius);
+  // Ghosts in creation order: a source is an owned row or an earlier ghost.
+  std::vector<std::uint32_t> moved_ghosts;
+  for (std::size_t g = n_query; g < n_points; ++g)
+    if ((moved[g] = moved[ghost_source[g - n_query]])) moved_ghosts.push_back(std::uint32_t(g));
+
+  const double per_query = kSpareFactor * double(indices_.size()) / double(size());
+  const int n_threads = threads ? omp_get_max_threads() : 1;
+  const double r2 = radius * radius;
+  const auto rows_of = [&](std::uint8_t which) {
+    std::vector<std::uint32_t> rows;
+    for (std::size_t i = 0; i < n_query; ++i)
+      if (source[i] == which) rows.push_back(std::uint32_t(i));
+    return rows;
+  };
+  RowLists first, second;
+  {
+    const detail::SlabTrees<D> trees(x, n_points, n_threads, kLeafSize);
+    first = search_and_gather<D>(trees, x, rows_of(kFirst), r2, n_threads, per_query);
+    // The kept rows within the radius of a point that moved: in a moved row's new list, and
+    // found by a search about each moved ghost.
+    const auto mark = [&](const std::uint32_t* begin, const std::uint32_t* end) {
+      for (const std::uint32_t* j = begin; j != end; ++j)
+        if (*j < n_query && source[*j] == kKept) source[*j] = kSecond;
+    };
+    for (std::size_t k = 0; k < first.rows.size(); ++k)
+      if (moved[first.rows[k]])
+        mark(first.indices.data() + first.offsets[k], first.indices.data() + first.offsets[k + 1]);
+    const RowLists about_ghosts =
+        search_and_gather<D>(trees, x, std::move(moved_ghosts), r2, n_threads, per_query);
+    mark(about_ghosts.indices.data(), about_ghosts.indices.data() + about_ghosts.indices.size());
+    second = search_and_gather<D>(trees, x, rows_of(kSecond), r2, n_threads, per_query);
+  }
+
+  // The new CSR list, row by row from the kept list or a search's.
+  std::vector<std::size_t> offsets(n_query + 1);
+  offsets[0] = 0;
+  {
+    std::size_t k1 = 0, k2 = 0;
+    for (std::size_t i = 0; i < n_query; ++i) {
+      std::size_t n = count(i);
+      if (source[i] == kFirst) n = first.offsets[k1 + 1] - first.offsets[k1], ++k1;
+      if (source[i] == kSecond) n = second.offsets[k2 + 1] - second.offsets[k2], ++k2;
+      offsets[i + 1] = offsets[i] + n;
+    }
+  }
+  std::vector<std::uint32_t> indices(offsets[n_query]);
+#pragma omp parallel if (threads)
+  {
+    const std::size_t nt = std::size_t(omp_get_num_threads());
+    const std::size_t t = std::size_t(omp_get_thread_num());
+    const std::size_t lo = n_query * t / nt, hi = n_query * (t + 1) / nt;
+    std::size_t k1 =
+        std::size_t(std::lower_bound(first.rows.begin(), first.rows.end(), std::uint32_t(lo)) -
+                    first.rows.begin());
+    std::size_t k2 =
+        std::size_t(std::lower_bound(second.rows.begin(), second.rows.end(), std::uint32_t(lo)) -
+                    second.rows.begin());
+    for (std::size_t i = lo; i < hi; ++i) {
+      const std::uint32_t* from = indices_.data() + offsets_[i];
+      if (source[i] == kFirst) from = first.indices.data() + first.offsets[k1++];
+      if (source[i] == kSecond) from = second.indices.data() + second.offsets[k2++];
+      std::copy(from, from + (offsets[i + 1] - offsets[i]),
+                indices.begin() + std::ptrdiff_t(offsets[i]));
+    }
+  }
+  offsets_.swap(offsets);
+  indices_.swap(indices);
+  built_at_.assign(x, x + n_query * D);
+  n_points_ = n_points;
+  searched_ = first.rows.size() + second.rows.size();
 }
 
 template <int D>

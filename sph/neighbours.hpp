@@ -37,6 +37,23 @@ class NeighbourList {
   void build(const std::vector<double>& positions, std::size_t n_points, std::size_t n_query,
              double radius);
 
+  // The list build() would give for the current positions within `radius`, searching again
+  // only the rows whose list can have changed since the last build or update: rows that moved
+  // (a coordinate differs from the last one's), static rows within `radius` of a point that
+  // moved, and rows that list a ghost. Ghosts are the points beyond n_query, renumbered at every
+  // build: ghost_source[g] is the point (owned or an earlier ghost) that point n_query + g is
+  // the image of, so a ghost moved when its source did. The other rows keep their list, which
+  // may then also hold points now beyond the radius (rows that moved away; the pair loops skip
+  // pairs beyond the kernel support). Why: ahead of the first wave the particles are exactly at
+  // rest, and their searches were most of a rebuild in the glass run's first microseconds. A
+  // full build() when nothing can be kept: no valid list, another query count or radius, or
+  // every row moved.
+  void update(const std::vector<double>& positions, std::size_t n_points, std::size_t n_query,
+              double radius, const std::vector<std::uint32_t>& ghost_source);
+
+  // Rows the last build or update searched (n_query for a build).
+  std::size_t searched() const { return searched_; }
+
   // True when the list no longer covers every pair within interaction_radius.
   bool stale(const std::vector<double>& positions, std::size_t n_query,
              double interaction_radius) const;
@@ -65,6 +82,7 @@ class NeighbourList {
   bool centring_ = true;          // false: too many mirrors, bound about 0 only
   bool axis_aligned_ = true;      // every mirror flips coordinate axes (diagonal +-1)
   std::size_t n_points_ = 0;
+  std::size_t searched_ = 0;
   double radius_ = 0.0;
   bool valid_ = false;
 };

@@ -154,3 +154,136 @@ TEST_CASE("a list not stale holds every pair within the interaction radius", "[n
   CHECK(missing == 0);
   CHECK(total > 0);
 }
+
+namespace {
+
+// After NeighbourList::update, each row's list restricted to the radius must be the brute-force
+// list (a kept list may also hold rows that moved away, never miss one).
+template <int D>
+std::size_t rows_unlike_brute_force(const NeighbourList<D>& list, const std::vector<double>& x,
+                                    std::size_t n_query, double radius) {
+  const std::size_t n = x.size() / D;
+  const auto oracle = brute_force_neighbours<D>(x, n, n_query, radius);
+  std::size_t unlike = 0;
+  for (std::size_t i = 0; i < n_query; ++i) {
+    std::vector<std::uint32_t> within;
+    const auto got = list.of(i);
+    for (std::uint32_t j : got) {
+      double d2 = 0.0;
+      for (int a = 0; a < D; ++a)
+        d2 += (x[i * D + a] - x[j * D + a]) * (x[i * D + a] - x[j * D + a]);
+      if (d2 < radius * radius) within.push_back(j);
+    }
+    const bool sorted = std::is_sorted(got.begin(), got.end());
+    if (!sorted || within != oracle[i]) ++unlike;
+  }
+  return unlike;
+}
+
+// Owned points followed by their mirror ghosts across the plane x_0 = 0 (the RZ axis), for the
+// owned points within `reach` of it, in order of their source or (reversed) the opposite order:
+// a build renumbers the ghosts.
+template <int D>
+std::vector<double> with_ghosts(std::vector<double> x, std::size_t n_owned, double reach,
+                                bool reversed, std::vector<std::uint32_t>& source) {
+  source.clear();
+  for (std::size_t i = 0; i < n_owned; ++i)
+    if (x[i * D] >= 0.0 && x[i * D] < reach) source.push_back(std::uint32_t(i));
+  if (reversed) std::reverse(source.begin(), source.end());
+  x.resize(n_owned * D);
+  for (std::uint32_t s : source)
+    for (int a = 0; a < D; ++a)
+      x.push_back(a == 0 ? -x[s * D] : x[s * D + a]);
+  return x;
+}
+
+// Rounds of updates on a random cloud of n_owned points in x_0 > 0 with its mirror ghosts: each
+// round moves a random share of the owned points by up to `jump` (far beyond any skin: update()
+// does not rely on one), puts some back where they were two rounds before, and makes the ghosts
+// again in another order. A few points sit at rest just behind the mirror (as particles that
+// went through a wall): a ghost can come near them while its source stays out of reach.
+template <int D>
+void check_updates(std::size_t n_owned, double radius, double jump) {
+  std::mt19937_64 rng(11 + D);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto owned = random_cloud<D>(n_owned, 7 + D);
+  for (std::size_t i = 0; i < n_owned; ++i)
+    owned[i * D] += 1.0;                    // x_0 in (0, 2)
+  const std::size_t behind = n_owned / 20;  // the first ones, never moved
+  for (std::size_t i = 0; i < behind; ++i)
+    owned[i * D] = -0.5 * radius * (u(rng) + 1.0);
+  std::vector<std::uint32_t> source;
+  auto x = with_ghosts<D>(owned, n_owned, radius, false, source);
+  NeighbourList<D> list;
+  list.build(x, x.size() / D, n_owned, radius);
+  REQUIRE(list.searched() == n_owned);
+  REQUIRE(!source.empty());
+  std::vector<double> two_rounds_ago = owned, one_round_ago = owned;
+  for (int round = 0; round < 4; ++round) {
+    for (std::size_t i = behind; i < n_owned; ++i) {
+      const double roll = 0.5 * (u(rng) + 1.0);
+      if (roll < 0.03) {
+        for (int a = 0; a < D; ++a)
+          owned[i * D + a] = two_rounds_ago[i * D + a];  // back (or staying, if it had not moved)
+      } else if (roll < 0.08) {
+        for (int a = 0; a < D; ++a)
+          owned[i * D + a] += jump * u(rng);
+        owned[i * D] = std::abs(owned[i * D]);  // stays on the owned side
+      }
+    }
+    x = with_ghosts<D>(owned, n_owned, radius, round % 2 == 0, source);
+    list.update(x, x.size() / D, n_owned, radius, source);
+    INFO("round " << round);
+    CHECK(rows_unlike_brute_force<D>(list, x, n_owned, radius) == 0);
+    CHECK(list.searched() > 0);
+    CHECK(list.searched() < n_owned);  // the partial path ran
+    two_rounds_ago = one_round_ago;
+    one_round_ago = owned;
+  }
+  // Every row moved: a full build.
+  for (auto& v : owned)
+    v += 1e-3 * (u(rng) + 1.0);
+  x = with_ghosts<D>(owned, n_owned, radius, false, source);
+  list.update(x, x.size() / D, n_owned, radius, source);
+  CHECK(list.searched() == n_owned);
+  CHECK(rows_unlike_brute_force<D>(list, x, n_owned, radius) == 0);
+  // Another radius: a full build too.
+  list.update(x, x.size() / D, n_owned, 1.1 * radius, source);
+  CHECK(list.searched() == n_owned);
+  CHECK(rows_unlike_brute_force<D>(list, x, n_owned, 1.1 * radius) == 0);
+}
+
+}  // namespace
+
+TEST_CASE("a list update searches only rows that can change and equals brute force",
+          "[neighbours]") {
+  const int threads = omp_get_max_threads();
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    check_updates<1>(500, 0.01, 0.05);
+    check_updates<2>(1500, 0.08, 0.3);
+    check_updates<3>(2000, 0.25, 0.5);
+  }
+  omp_set_num_threads(threads);
+}
+
+TEST_CASE("a list update finds a ghost that moved near a row its source is not near",
+          "[neighbours]") {
+  // Row 0 rests just behind the mirror x = 0 (a particle through a wall) with no neighbour; row
+  // 1 comes from 3 R to 0.6 R of the plane, 1.1 R from row 0, and its ghost to 0.1 R of it.
+  const double R = 1.0;
+  std::vector<double> x = {-0.5 * R, 0.0, 3.0 * R, 0.0};
+  for (int k = 0; k < 40; ++k)  // static rows far off, so that the update is partial
+    x.push_back(1.0 + 0.1 * k), x.push_back(10.0 * R);
+  const std::size_t n_owned = x.size() / 2;
+  NeighbourList<2> list;
+  list.build(x, n_owned, n_owned, R);
+  REQUIRE(list.count(0) == 0);
+  x[2] = 0.6 * R;
+  x.push_back(-0.6 * R), x.push_back(0.0);  // the ghost of row 1
+  list.update(x, n_owned + 1, n_owned, R, {1});
+  CHECK(list.searched() < n_owned);
+  CHECK(rows_unlike_brute_force<2>(list, x, n_owned, R) == 0);
+  REQUIRE(list.count(0) == 1);
+  CHECK(list.of(0)[0] == n_owned);
+}
