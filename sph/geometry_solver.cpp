@@ -18,15 +18,14 @@ bool finite(double v) {
   return std::isfinite(v);
 }
 
-// Fields no stage of a step writes: the start-of-step copy leaves them out (40 B per particle,
-// 4% of the 2D peak memory), roll_back() has nothing of them to restore.
+}  // namespace
+
+// 40 B per particle, 4% of the 2D peak memory; roll_back() has nothing of them to restore.
 bool constant_in_a_step(const FieldDesc& d) {
   static constexpr std::string_view kConstant[] = {"mass", "material", "body",
                                                    "id",   "kind",     "reference_position"};
   return std::find(std::begin(kConstant), std::end(kConstant), d.name) != std::end(kConstant);
 }
-
-}  // namespace
 
 // What `Particles copy = p` gives for the fields a step writes, with the fields' vectors copied
 // on the threads, a field per thread at a time: the start-of-step copy was the largest serial
@@ -1026,18 +1025,39 @@ std::vector<DtVote> GeometrySolver<G>::votes(const Rates& r) const {
   const double* dc = p_.has("damage_rate") ? p_.real("damage_rate").data() : nullptr;
   const bool threads = n_owned_ >= kMinParallelParticles;
   constexpr double kNone = std::numeric_limits<double>::infinity();  // never beats 1e300
-  // One pass for the three votes over the particles (CFL, acceleration, damage).
-  const auto [cfl_vote, acc_vote, dmg_vote] = extrema<3>(
-      n_owned_, {1e300, 1e300, 1e300}, {false, false, false}, threads,
-      [&](std::size_t i, std::array<double, 3>& out) {
-        out[0] = num.cfl * h[i] / (cs[i] + Eigen::Map<const Vec>(&v[i * D]).norm());
-        const double amag = Eigen::Map<const Vec>(&r.dvdt[i * D]).norm();
-        out[1] = amag > 0.0 ? kAccelerationFactor * std::sqrt(h[i] / amag) : kNone;
-        out[2] = dc && std::abs(dc[i]) > 0.0 ? kMaxDamageIncrement / std::abs(dc[i]) : kNone;
-      });
-  const auto [cfl, cfl_at] = cfl_vote;
-  const auto [acc, acc_at] = acc_vote;
-  auto [dmg, dmg_at] = dmg_vote;
+  const auto acceleration_vote = [&](std::size_t i) {
+    const double amag = Eigen::Map<const Vec>(&r.dvdt[i * D]).norm();
+    return amag > 0.0 ? kAccelerationFactor * std::sqrt(h[i] / amag) : kNone;
+  };
+  const auto damage_vote = [&](std::size_t i) {
+    return dc && std::abs(dc[i]) > 0.0 ? kMaxDamageIncrement / std::abs(dc[i]) : kNone;
+  };
+  std::array<Extremum, 3> found;
+  if (keeps_extrema() && extrema_kept_) {
+    // The CFL limits of the present state are in cfl_limits_ (step_rejection()); a row with an
+    // acceleration or a damage rate is an active one (a dormant row has zero rates and is
+    // quiet, so dc/dt = 0), so those two votes need only the active rows.
+    found[0] = cfl_limits_.best(1e300);
+    const auto [acc, dmg] = extrema<2>(r.active.size(), {1e300, 1e300}, {false, false}, threads,
+                                       [&](std::size_t k, std::array<double, 2>& out) {
+                                         out[0] = acceleration_vote(r.active[k]);
+                                         out[1] = damage_vote(r.active[k]);
+                                       });
+    // Row 0 when no row beats the initial 1e300, as the full pass gives.
+    found[1] = {acc.value, acc.value < 1e300 ? std::size_t(r.active[acc.at]) : 0};
+    found[2] = {dmg.value, dmg.value < 1e300 ? std::size_t(r.active[dmg.at]) : 0};
+  } else {
+    // One pass for the three votes over the particles (CFL, acceleration, damage).
+    found = extrema<3>(n_owned_, {1e300, 1e300, 1e300}, {false, false, false}, threads,
+                       [&](std::size_t i, std::array<double, 3>& out) {
+                         out[0] = cfl_limit(h.data(), cs.data(), v.data(), i);
+                         out[1] = acceleration_vote(i);
+                         out[2] = damage_vote(i);
+                       });
+  }
+  const auto [cfl, cfl_at] = found[0];
+  const auto [acc, acc_at] = found[1];
+  auto [dmg, dmg_at] = found[2];
   std::vector<DtVote> out;
   if (n_owned_ > 0)
     out.push_back({cfl, fmt::format("CFL ({}, c={:.4g} m/s, h={:.4g} m)", who(cfl_at), cs[cfl_at],

@@ -108,6 +108,7 @@
 #include "sph/neighbours.hpp"
 #include "sph/pair_block.hpp"
 #include "sph/reductions.hpp"
+#include "sph/row_extremum.hpp"
 #include "sph/solver_core.hpp"
 
 namespace sphimpact::sph {
@@ -148,6 +149,9 @@ struct Plane {
 // The start-of-step copy: the fields a step writes (every field but mass, material, body, id,
 // kind and reference_position), copied on the threads when `parallel`.
 Particles copy_on_threads(const Particles& p, bool parallel);
+// Fields no stage of a step writes (mass, material, body, id, kind, reference position): the
+// start-of-step copy leaves them out.
+bool constant_in_a_step(const FieldDesc& d);
 
 template <class G>
 class GeometrySolver final : public SolverCore {
@@ -165,6 +169,8 @@ class GeometrySolver final : public SolverCore {
   const Particles& particles() const override { return p_; }
   Particles& mutable_particles() override {
     rates_valid_ = false;
+    start_current_ = false;
+    extrema_kept_ = false;
     rows_written_.clear();
     all_rows_healthy_ = false;
     return p_;
@@ -356,8 +362,9 @@ class GeometrySolver final : public SolverCore {
   }
   // Walks the interacting pairs of active row i in list order: the pairs sums() kept when
   // G::keeps_pair_kernels (x_ij recomputed by the same operations, so the same bits), else the
-  // listed pairs that pass interacting(). A cursor rather than a callback, so the force loop's
-  // body stays inline in its loop (as a lambda it was not inlined: ~170 instructions per call).
+  // listed pairs, taken in blocks accepted by interacting()'s rule in one vectorised loop
+  // (ListedBlock, the same bits). A cursor rather than a callback, so the force loop's body
+  // stays inline in its loop (as a lambda it was not inlined: ~170 instructions per call).
   template <class K>
   class PairWalk {
    public:
@@ -383,21 +390,51 @@ class GeometrySolver final : public SolverCore {
         pair.grad = pair.factor * pair.xij;
         return true;
       } else {
-        while (k_ != end_) {
-          j = list_[k_++];
-          if (s_.template interacting<K>(i_, j, xi_, hi_, w_, pair)) return true;
+        for (;;) {
+          for (; b_ < block_.n; ++b_) {
+            if (block_.live[b_] == 0.0) continue;
+            j = block_.j[b_];
+            for (int d = 0; d < D; ++d)
+              pair.xij[d] = block_.x[d][b_];
+            pair.r2 = block_.r2[b_];
+            pair.hij = block_.h[b_];
+            pair.factor = block_.factor[b_];
+            pair.grad = pair.factor * pair.xij;
+            ++b_;
+            return true;
+          }
+          if (k_ == end_) return false;
+          refill();
         }
-        return false;
       }
     }
 
    private:
+    // The next block of listed pairs, gathered and accepted.
+    void refill() {
+      block_.n = std::min(kPairBlock, end_ - k_);
+      for (std::size_t b = 0; b < block_.n; ++b) {
+        const std::uint32_t j = list_[k_ + b];
+        block_.j[b] = j;
+        for (int d = 0; d < D; ++d)
+          block_.x[d][b] = w_.x[j * D + std::size_t(d)];
+        block_.h[b] = w_.h[j];
+        block_.live[b] = s_.inactive_pair(i_, j, w_) ? 0.0 : 1.0;
+      }
+      k_ += block_.n;
+      block_.pad(hi_);
+      block_.template accept<K>(xi_, hi_);
+      b_ = 0;
+    }
+
     const GeometrySolver& s_;
     const View& w_;
     const Eigen::Map<const Vec>& xi_;
     double hi_;
-    std::size_t i_, k_ = 0, end_ = 0;
+    std::size_t i_, k_ = 0, end_ = 0, b_ = 0;
     const std::uint32_t* list_ = nullptr;
+    struct NoBlock {};
+    std::conditional_t<G::keeps_pair_kernels, NoBlock, ListedBlock<D>> block_;
   };
 
   // The quadratic (MLS) gradient of a row: grad v = sum_j (v_j - v_i) (x) V_j g_ij, and
@@ -480,7 +517,8 @@ class GeometrySolver final : public SolverCore {
   StepReport step_leapfrog(double dt_cap);
   void leapfrog_drift(const Particles& start, double dt);
   void leapfrog_evaluation(const Particles& start, double dt);
-  void leapfrog_kick(const Particles& start, double dt);
+  // rows: the rows either evaluation of the step computed (changed_rows_).
+  void leapfrog_kick(const Particles& start, double dt, const std::vector<std::uint32_t>& rows);
   void keep_xsph_term(Rates& r);
   void wake_for_forces(Rates& r);
   // eta = rho w, m / eta and 1 / eta of every row from its present density (sums(); again
@@ -492,6 +530,13 @@ class GeometrySolver final : public SolverCore {
     StageTimer t(timers_, "integrate");
     return copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
   }
+  // The leapfrog's start copy, kept from step to step: each step copies again only the rows
+  // the last one changed (changed_rows_; a dormant row is not written) and the ghost rows.
+  // Why: the whole copy was ~4% of the glass run's first microseconds, where most rows sleep.
+  // start_current_ false (at first, after mutable_particles()): the whole copy.
+  Particles start_;
+  bool start_current_ = false;
+  const Particles& kept_start_copy();
   // Lagged-midpoint: the quiet flags of the step's start state, which find_dormant needs for
   // the evaluation at the half state (the midpoint scheme has them in rates_n_.quiet).
   std::vector<std::uint8_t> start_quiet_;
@@ -555,6 +600,30 @@ class GeometrySolver final : public SolverCore {
   // A negative dt_cap passed to step() by Solver::step_forced(): take -dt_cap, ignore votes.
   static constexpr double kForcedStepSign = -1.0;
 
+  // The CFL limit cfl h / (c + |v|) and the signal speed c + |v| of row i, from h, c and v.
+  double cfl_limit(const double* h, const double* cs, const double* v, std::size_t i) const {
+    return setup_.numerics.cfl * h[i] / (cs[i] + Eigen::Map<const Vec>(v + i * D).norm());
+  }
+  static double signal_speed(const double* cs, const double* v, std::size_t i) {
+    return cs[i] + Eigen::Map<const Vec>(v + i * D).norm();
+  }
+  // The leapfrog with dormant rows writes only changed_rows_ in a step (a dormant row is not
+  // written at all), so the reductions over every row that the step acceptance and the next
+  // dt take (4-5% of the glass run's first microseconds as full passes) are kept per row
+  // (RowExtremum) and only the changed rows visited: cfl_limits_ holds cfl_limit() of the
+  // present state (after an accepted step: of its end state), signal_speeds_ signal_speed() of
+  // the state at the start of the last step checked, except for the rows in signal_stale_rows_
+  // (the rows that step changed; brought up to date from the next step's start copy).
+  // extrema_kept_ false (at first, after a rollback, mutable_particles() or a step that
+  // changed most rows): step_rejection() takes the full pass and sets them anew, and votes()
+  // takes the full pass.
+  mutable RowExtremum cfl_limits_{false}, signal_speeds_{true};
+  mutable std::vector<std::uint32_t> signal_stale_rows_;
+  mutable bool extrema_kept_ = false;
+  // More rows changed than 1 in this many: the full pass, which then costs less.
+  static constexpr std::size_t kKeptExtremaRowsShare = 2;
+  bool keeps_extrema() const { return leapfrog() && dormancy_applies(); }
+
   // Why the step just taken over dt from `start` is rejected; empty when it is accepted.
   std::string step_rejection(const Particles& start, double dt) const {
     const double* v0 = start.real("velocity").data();
@@ -565,18 +634,58 @@ class GeometrySolver final : public SolverCore {
     const double* cs = p_.real("cs").data();
     const double* h = p_.real("h").data();
     const bool threads = n_owned_ >= kMinParallelParticles;
-    const auto speed = [](const double* x) { return Eigen::Map<const Vec>(x).norm(); };
-    // One pass: the end state's CFL limit (smallest), the start state's signal speed, the
-    // density change and the velocity change (largest).
-    const auto [cfl_end, signal0_at, drho, dv] = extrema<4>(
-        n_owned_, {1e300, 0.0, 0.0, 0.0}, {false, true, true, true}, threads,
-        [&](std::size_t i, std::array<double, 4>& out) {
-          out[0] = setup_.numerics.cfl * h[i] / (cs[i] + speed(v + i * D));
-          out[1] = cs0[i] + speed(v0 + i * D);
-          out[2] = std::abs(rho[i] / rho0[i] - 1.0);
-          out[3] = (Eigen::Map<const Vec>(v + i * D) - Eigen::Map<const Vec>(v0 + i * D)).norm();
-        });
-    const double signal0 = signal0_at.value;
+    // The end state's CFL limit (smallest), the start state's signal speed, the density change
+    // and the velocity change (largest); the last two are 0 in the rows the step did not change.
+    Extremum cfl_end, signal0_at, drho, dv;
+    const bool kept = keeps_extrema() && changed_rows_.size() * kKeptExtremaRowsShare <= n_owned_;
+    if (!kept) extrema_kept_ = false;
+    if (kept && extrema_kept_) {
+      for (const std::uint32_t i : signal_stale_rows_)
+        signal_speeds_.set(i, signal_speed(cs0, v0, i));
+      for (const std::uint32_t i : changed_rows_)
+        cfl_limits_.set(i, cfl_limit(h, cs, v, i));
+      cfl_end = cfl_limits_.best(1e300);
+      signal0_at = signal_speeds_.best(0.0);
+      const auto [d_rho, d_v] = extrema<2>(
+          changed_rows_.size(), {0.0, 0.0}, {true, true}, threads,
+          [&](std::size_t k, std::array<double, 2>& out) {
+            const std::size_t i = changed_rows_[k];
+            out[0] = std::abs(rho[i] / rho0[i] - 1.0);
+            out[1] = (Eigen::Map<const Vec>(v + i * D) - Eigen::Map<const Vec>(v0 + i * D)).norm();
+          });
+      // Row 0 when no row beats the initial 0, as the full pass gives.
+      drho = {d_rho.value, d_rho.value > 0.0 ? changed_rows_[d_rho.at] : 0};
+      dv = {d_v.value, d_v.value > 0.0 ? changed_rows_[d_v.at] : 0};
+    } else {
+      // One pass.
+      const auto all = extrema<4>(
+          n_owned_, {1e300, 0.0, 0.0, 0.0}, {false, true, true, true}, threads,
+          [&](std::size_t i, std::array<double, 4>& out) {
+            out[0] = cfl_limit(h, cs, v, i);
+            out[1] = signal_speed(cs0, v0, i);
+            out[2] = std::abs(rho[i] / rho0[i] - 1.0);
+            out[3] = (Eigen::Map<const Vec>(v + i * D) - Eigen::Map<const Vec>(v0 + i * D)).norm();
+          });
+      cfl_end = all[0], signal0_at = all[1], drho = all[2], dv = all[3];
+      if (kept) {
+        cfl_limits_.assign(n_owned_, [&](std::size_t i) { return cfl_limit(h, cs, v, i); });
+        signal_speeds_.assign(n_owned_, [&](std::size_t i) { return signal_speed(cs0, v0, i); });
+        extrema_kept_ = true;
+      }
+    }
+    std::string rejected = rejection_reason(dt, cfl_end, signal0_at.value, drho, dv);
+    // Accepted: the next step brings the signal speeds of the rows changed here up to date.
+    // Rejected: the rollback makes the changed rows of cfl_limits_ wrong.
+    if (kept && extrema_kept_) {
+      if (rejected.empty())
+        signal_stale_rows_ = changed_rows_;
+      else
+        extrema_kept_ = false;
+    }
+    return rejected;
+  }
+  std::string rejection_reason(double dt, const Extremum& cfl_end, double signal0,
+                               const Extremum& drho, const Extremum& dv) const {
     if (dt > kMaxCflOvershoot * cfl_end.value)
       return fmt::format("dt is {:.3g} x the CFL limit of the end state ({})", dt / cfl_end.value,
                          who(cfl_end.at));

@@ -17,6 +17,26 @@
 
 namespace sphimpact::sph {
 
+namespace {
+// f(i) for each row i of `rows` (ascending and distinct, among the n owned ones) on the
+// threads. The integrator's updates visit only the rows with a non-zero rate, so that the
+// others are not written at all (a dormant row ends the step bit for bit as it started) and
+// cost nothing; with every row listed (no dormant rows), a plain loop over 0 .. n - 1.
+template <class F>
+void for_each_row(const std::vector<std::uint32_t>& rows, std::size_t n, F&& f) {
+  const std::size_t m = rows.size();
+  if (m == n) {
+#pragma omp parallel for schedule(static) if (n >= kMinParallelParticles)
+    for (std::size_t i = 0; i < n; ++i)
+      f(i);
+  } else {
+#pragma omp parallel for schedule(static) if (m >= kMinParallelParticles)
+    for (std::size_t k = 0; k < m; ++k)
+      f(std::size_t(rows[k]));
+  }
+}
+}  // namespace
+
 // v = v_h = v_n + dt/2 a_n, x_n+1 = x_n + dt (v_h + XSPH) (fixed particles: a = 0). The XSPH
 // term is the last evaluation's (rates_n_.dxdt holds it alone, see keep_xsph_term): the drift
 // comes before this step's sums. Only the rows the last force loop computed: a row dormant
@@ -124,12 +144,11 @@ void GeometrySolver<G>::leapfrog_evaluation(const Particles& start, double dt) {
     const double* rho0 = start.real("rho").data();
     const double* e0 = start.real("e").data();
     const double* de0 = rates_n_.dedt.data();
-    const bool continuity = setup_.numerics.density == DensityMode::kContinuity;
-#pragma omp parallel for schedule(static) if (n_owned_ >= kMinParallelParticles)
-    for (std::size_t i = 0; i < n_owned_; ++i) {
-      if (continuity) w.rho[i] = rho0[i] + dt * r.drhodt[i];
-      w.e[i] = e0[i] + dt * de0[i];
-    }
+    // rho where the sums computed (drho/dt is 0 elsewhere), e where the last force loop did.
+    if (setup_.numerics.density == DensityMode::kContinuity)
+      for_each_row(r.active, n_owned_,
+                   [&](std::size_t i) { w.rho[i] = rho0[i] + dt * r.drhodt[i]; });
+    for_each_row(rates_n_.active, n_owned_, [&](std::size_t i) { w.e[i] = e0[i] + dt * de0[i]; });
   }
   if (setup_.numerics.density == DensityMode::kSummation) density_by_summation();
   material_update(start, r, dt);
@@ -142,9 +161,10 @@ void GeometrySolver<G>::leapfrog_evaluation(const Particles& start, double dt) {
     View w = view();
     const double* v0 = start.real("velocity").data();
     const double* a0 = rates_n_.dvdt.data();
-#pragma omp parallel for schedule(static) if (n_owned_ >= kMinParallelParticles)
-    for (std::size_t a = 0; a < n_owned_ * D; ++a)
-      w.v[a] = v0[a] + dt * a0[a];
+    for_each_row(rates_n_.active, n_owned_, [&](std::size_t i) {
+      for (std::size_t a = i * D; a < (i + 1) * D; ++a)
+        w.v[a] = v0[a] + dt * a0[a];
+    });
   }
   {
     StageTimer t(timers_, "neighbours");
@@ -164,7 +184,8 @@ void GeometrySolver<G>::leapfrog_evaluation(const Particles& start, double dt) {
 // h_n+1 = h_n + dt dh/dt (of the sums, at v_h: h drifts as rho does, after both pair loops, so
 // both used h_n).
 template <class G>
-void GeometrySolver<G>::leapfrog_kick(const Particles& start, double dt) {
+void GeometrySolver<G>::leapfrog_kick(const Particles& start, double dt,
+                                      const std::vector<std::uint32_t>& rows) {
   StageTimer t(timers_, "integrate");
   View w = view();
   const double* v0 = start.real("velocity").data();
@@ -175,13 +196,57 @@ void GeometrySolver<G>::leapfrog_kick(const Particles& start, double dt) {
   const double* de1 = rates_h_.dedt.data();
   const double* h0 = start.real("h").data();
   const double* dh = rates_h_.with_dhdt ? rates_h_.dhdt.data() : nullptr;
-#pragma omp parallel for schedule(static) if (n_owned_ >= kMinParallelParticles)
-  for (std::size_t i = 0; i < n_owned_; ++i) {
+  for_each_row(rows, n_owned_, [&](std::size_t i) {
     for (std::size_t a = i * D; a < (i + 1) * D; ++a)
       w.v[a] = v0[a] + 0.5 * dt * (a0[a] + a1[a]);
     w.e[i] = e0[i] + 0.5 * dt * (de0[i] + de1[i]);
     if (dh) w.h[i] = h0[i] + dt * dh[i];
+  });
+}
+
+// Between steps only a step writes the owned rows (and only its changed_rows_), the start
+// state's evaluation (next_dt) writes ghost rows and rates, and a rollback puts start_ back: so
+// start_ differs from the owned rows only in the last step's changed_rows_.
+template <class G>
+const Particles& GeometrySolver<G>::kept_start_copy() {
+  StageTimer t(timers_, "integrate");
+  const bool threads = n_owned_ >= kMinParallelParticles;
+  std::vector<const Field<double>*> reals;
+  std::vector<const Field<std::int64_t>*> ints;
+  for (const auto& f : p_.real_fields())
+    if (!constant_in_a_step(f.desc)) reals.push_back(&f);
+  for (const auto& f : p_.int_fields())
+    if (!constant_in_a_step(f.desc)) ints.push_back(&f);
+  if (!start_current_ || start_.real_fields().size() != reals.size() ||
+      start_.int_fields().size() != ints.size() || start_.owned() != n_owned_) {
+    start_ = copy_on_threads(p_, threads);
+    start_current_ = true;
+    return start_;
   }
+  const std::size_t n_rows = p_.size();
+  start_.resize(n_rows);
+  start_.set_owned(n_owned_);
+  // Every row changed (no dormant rows): one copy of each field.
+  const bool all = changed_rows_.size() == n_owned_;
+  const auto update = [&](auto& to, const auto& from) {
+    const std::size_t nc = from.components();
+    if (!all)
+      for (const std::uint32_t i : changed_rows_)
+        std::copy_n(from.data.begin() + std::ptrdiff_t(i * nc), nc,
+                    to.data.begin() + std::ptrdiff_t(i * nc));
+    const std::size_t first = all ? 0 : n_owned_ * nc;  // the ghost rows, or all
+    std::copy(from.data.begin() + std::ptrdiff_t(first), from.data.end(),
+              to.data.begin() + std::ptrdiff_t(first));
+  };
+  const std::size_t n_real = reals.size(), n_fields = n_real + ints.size();
+#pragma omp parallel for schedule(dynamic, 1) if (threads)
+  for (std::size_t k = 0; k < n_fields; ++k) {
+    if (k < n_real)
+      update(start_.real_fields()[k], *reals[k]);
+    else
+      update(start_.int_fields()[k - n_real], *ints[k - n_real]);
+  }
+  return start_;
 }
 
 template <class G>
@@ -194,7 +259,7 @@ StepReport GeometrySolver<G>::step_leapfrog(double dt_cap) {
   StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
   const bool healthy_at_start = all_rows_healthy_;  // a rolled-back attempt may not keep it
-  const Particles start = timed_start_copy();
+  const Particles& start = kept_start_copy();
   const auto fail = [&] {
     roll_back(start);
     all_rows_healthy_ = healthy_at_start;
@@ -208,10 +273,10 @@ StepReport GeometrySolver<G>::step_leapfrog(double dt_cap) {
     try {
       leapfrog_drift(start, dt);
       leapfrog_evaluation(start, dt);
-      leapfrog_kick(start, dt);
       // The rows a step can change: drifted (active in the last force loop) or computed now.
-      // The others end bit for bit as they started (every rate they add is 0).
+      // The others are not written: they end bit for bit as they started.
       list_changed_rows(rates_n_.active);
+      leapfrog_kick(start, dt, changed_rows_);
       rejected = checked_end_state(start, dt, report);
     } catch (...) {
       fail();
@@ -233,12 +298,13 @@ StepReport GeometrySolver<G>::step_leapfrog(double dt_cap) {
   return report;
 }
 
-#define SPHIMPACT_LEAPFROG(G)                                                     \
-  template StepReport GeometrySolver<G>::step_leapfrog(double);                   \
-  template void GeometrySolver<G>::leapfrog_drift(const Particles&, double);      \
-  template void GeometrySolver<G>::leapfrog_evaluation(const Particles&, double); \
-  template void GeometrySolver<G>::leapfrog_kick(const Particles&, double);       \
-  template void GeometrySolver<G>::keep_xsph_term(Rates&);                        \
+#define SPHIMPACT_LEAPFROG(G)                                                        \
+  template StepReport GeometrySolver<G>::step_leapfrog(double);                      \
+  template void GeometrySolver<G>::leapfrog_drift(const Particles&, double);         \
+  template void GeometrySolver<G>::leapfrog_evaluation(const Particles&, double);    \
+  template void GeometrySolver<G>::leapfrog_kick(const Particles&, double,           \
+                                                 const std::vector<std::uint32_t>&); \
+  template void GeometrySolver<G>::keep_xsph_term(Rates&);                           \
   template void GeometrySolver<G>::wake_for_forces(Rates&);
 SPHIMPACT_LEAPFROG(Line1D)
 SPHIMPACT_LEAPFROG(PlaneStrain)

@@ -36,6 +36,24 @@ using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
 // a block is ~6 KB in 3D and stays in L1.
 constexpr std::size_t kPairBlock = 64;
 
+// The acceptance rule of the pair loops (GeometrySolver::interacting) for a listed pair at
+// squared distance d2 of rows with smoothing lengths hi, hj: it interacts if it is live (not cut
+// by a wall), within the support of h_ij = (h_i + h_j) / 2 and not at distance 0. Without
+// branches, for the vectorised loops over blocks: sets h_ij and mask (1 if it interacts, else
+// 0) and returns the kernel-gradient factor of profile K (grad W = factor x_ij), 0 where mask
+// is 0. The factor is computed for every pair and masked by a product: under a condition GCC
+// would keep the sqrt and the division in a branch, which it cannot vectorise. It is finite for
+// any pair (h_ij > 0), so 0 x factor is 0.
+template <class K>
+[[gnu::always_inline]] inline double accepted_factor(double d2, double hi, double hj, double live,
+                                                     double& hij, double& mask) {
+  hij = 0.5 * (hi + hj);
+  const double support = kKernelSupport * hij;
+  const bool in = (live != 0.0) & (d2 < support * support) & (d2 != 0.0);
+  mask = in ? 1.0 : 0.0;
+  return mask * K::gradient_factor(std::sqrt(d2), hij);
+}
+
 template <int D>
 struct PairBlock {
   using Vec = Eigen::Matrix<double, D, 1>;
@@ -84,10 +102,9 @@ struct PairBlock {
     ++n;
   }
 
-  // The acceptance rule of the pair loops (GeometrySolver::interacting) and the kernel gradient
-  // of kernel profile K, for row i at xi, vi, hi: a pair interacts if it is live (not cut by a
-  // wall), within the support of h_ij = (h_i + h_j) / 2 and not at distance 0. One loop over the
-  // block without branches, so GCC vectorises it (sqrt and the division by h_ij included).
+  // The acceptance rule of the pair loops (accepted_factor) and the kernel gradient of kernel
+  // profile K, for row i at xi, vi, hi, in one loop over the block without branches, so that
+  // GCC vectorises it (sqrt and the division by h_ij included).
   template <class K>
   void accept(const Vec& xi, const Vec& vi, double hi) {
     const std::size_t count = n;
@@ -100,14 +117,8 @@ struct PairBlock {
         d2 += dx * dx;
         v[d][k] -= vi[d];
       }
-      const double hij = 0.5 * (hi + h[k]);
-      const double support = kKernelSupport * hij;
-      const bool in = (live[k] != 0.0) & (d2 < support * support) & (d2 != 0.0);
-      // The factor is computed for every pair and masked by a product: under a condition GCC
-      // would keep the sqrt and the division in a branch, which it cannot vectorise. It is
-      // finite for any pair (h_ij > 0), so 0 x factor is 0.
-      const double mask = in ? 1.0 : 0.0;
-      const double f = mask * K::gradient_factor(std::sqrt(d2), hij);
+      double hij, mask;
+      const double f = accepted_factor<K>(d2, hi, h[k], live[k], hij, mask);
       h[k] = hij;
       r2[k] = d2;
       live[k] = mask;
@@ -150,6 +161,54 @@ struct PairBlock {
         L(a, b) += lane_sum(l[a][b]);
         M(a, b) -= lane_sum(a <= b ? m[a][b] : m[b][a]);
       }
+  }
+};
+
+// A block of listed pairs of one row for the force loop where sums() keeps no pair kernels
+// (1D and 2D, GeometryTraits::keeps_pair_kernels): the pairs' geometry, accepted by the same
+// rule in one vectorised loop, so that the force loop visits the interacting pairs without a
+// square root, a division and an unpredictable branch per listed pair in scalar code (39% of
+// the RZ force loop's time, measured as the saving of keeping the sums' kernels).
+template <int D>
+struct ListedBlock {
+  using Vec = Eigen::Matrix<double, D, 1>;
+
+  std::size_t n = 0;                      // pairs, padded to a multiple of kLanes
+  alignas(16) double x[D][kPairBlock];    // x_j, then x_ij = x_i - x_j
+  alignas(16) double h[kPairBlock];       // h_j, then h_ij
+  alignas(16) double r2[kPairBlock];      // |x_ij|^2
+  alignas(16) double live[kPairBlock];    // 1: not cut by a wall; then 1: interacts
+  alignas(16) double factor[kPairBlock];  // grad W = factor x_ij; 0 where not live
+  std::uint32_t j[kPairBlock];
+
+  // Pads with pairs that do not interact (not live, h_j = hi: finite for the division).
+  void pad(double hi) {
+    for (; n % kLanes != 0; ++n) {
+      for (int d = 0; d < D; ++d)
+        x[d][n] = 0.0;
+      h[n] = hi;
+      live[n] = 0.0;
+      j[n] = 0;
+    }
+  }
+
+  template <class K>
+  void accept(const Vec& xi, double hi) {
+    const std::size_t count = n;
+#pragma omp simd
+    for (std::size_t k = 0; k < count; ++k) {
+      double d2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        const double dx = xi[d] - x[d][k];
+        x[d][k] = dx;
+        d2 += dx * dx;
+      }
+      double hij, mask;
+      factor[k] = accepted_factor<K>(d2, hi, h[k], live[k], hij, mask);
+      h[k] = hij;
+      r2[k] = d2;
+      live[k] = mask;
+    }
   }
 };
 
