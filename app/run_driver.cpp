@@ -119,7 +119,13 @@ int run_scene(const RunOptions& o) {
     summary.stage_seconds = solver.stage_seconds();
     write_summary(out / "summary.json", summary);
   };
+  // The solver's between-step scratch is freed first: the peak memory is then the step's.
+  auto write_particles_now = [&] {
+    solver.release_scratch();
+    output.write(view.particles(), solver.time());
+  };
   auto write_checkpoint_now = [&] {
+    solver.release_scratch();
     counters.steps_written = output.steps_written();
     counters.wall_seconds = wall_before + wall_now();
     write_checkpoint(out / "checkpoint.h5", view.particles(), solver.clock(), counters,
@@ -133,7 +139,7 @@ int run_scene(const RunOptions& o) {
   } else {
     log.event(
         fmt::format("start {} ({}), {} particles", scene.name, scene.file, summary.particles));
-    output.write(view.particles(), solver.time());
+    write_particles_now();
     counters.next_output = 1;
     write_checkpoint_now();
   }
@@ -164,7 +170,7 @@ int run_scene(const RunOptions& o) {
       log.step(solver.steps(), solver.time(), r);
       progress.update(solver.time(), solver.steps(), r.dt, r.limiting.reason);
       if (solver.time() >= t_out - tol) {
-        output.write(view.particles(), solver.time());
+        write_particles_now();
         ++counters.next_output;
         write_checkpoint_now();
         log.flush();
@@ -175,7 +181,7 @@ int run_scene(const RunOptions& o) {
     // The solver left the last good state in place: keep it, then report.
     progress.finish();
     log.event(std::string("run failed: ") + e.what());
-    output.write(view.particles(), solver.time());
+    write_particles_now();
     write_checkpoint_now();
     log.flush();
     write_summary_now(std::string("failed: ") + e.what());
@@ -187,7 +193,7 @@ int run_scene(const RunOptions& o) {
   log.event(fmt::format("finished at t = {:.9e} s after {} steps", solver.time(), solver.steps()));
   // The last output coincides with end_time unless max_steps stopped the run early.
   if (output.steps_written() == 0 || solver.time() < scene.end_time - tol) {
-    output.write(view.particles(), solver.time());
+    write_particles_now();
     write_checkpoint_now();
   }
   log.flush();

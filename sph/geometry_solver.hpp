@@ -175,6 +175,10 @@ class GeometrySolver final : public SolverCore {
     all_rows_healthy_ = false;
     return p_;
   }
+  void release_scratch() override {
+    start_ = Particles{};
+    start_current_ = false;
+  }
   const SolverSetup& setup() const override { return setup_; }
   Totals totals() const override;
   std::map<std::string, double> stage_seconds() const override { return timers_; }

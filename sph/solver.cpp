@@ -48,6 +48,9 @@ const SolverSetup& Solver::setup() const {
 Totals Solver::totals() const {
   return impl_->core->totals();
 }
+void Solver::release_scratch() {
+  impl_->core->release_scratch();
+}
 std::map<std::string, double> Solver::stage_seconds() const {
   return impl_->core->stage_seconds();
 }

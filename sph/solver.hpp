@@ -68,6 +68,10 @@ class Solver {
   Particles& particles();
   const SolverSetup& setup() const;
   Totals totals() const;
+  // Frees what the solver keeps between steps only to save time (the leapfrog's start copy,
+  // ~160 B per particle in 2D), so that writing output does not add its buffers on top; the
+  // next step rebuilds it. Results do not change.
+  void release_scratch();
   // Accumulated wall time per stage name ("neighbours", "sums", "material", "forces", ...), s.
   std::map<std::string, double> stage_seconds() const;
 

@@ -17,6 +17,7 @@ class SolverCore {
   virtual DtVote next_dt() const = 0;
   virtual const Particles& particles() const = 0;
   virtual Particles& mutable_particles() = 0;  // invalidates cached rates
+  virtual void release_scratch() = 0;          // Solver::release_scratch
   virtual const SolverSetup& setup() const = 0;
   virtual Totals totals() const = 0;
   virtual std::map<std::string, double> stage_seconds() const = 0;

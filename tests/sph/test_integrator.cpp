@@ -112,3 +112,21 @@ TEST_CASE("leapfrog integrator: second order in time on a standing wave",
   CHECK(err[0] / err[1] > 3.0);
   CHECK(err[0] < 2.0 * mid);
 }
+
+// Solver::release_scratch frees the leapfrog's start copy (kept between steps so that a step
+// copies only the rows that changed); the next step rebuilds it from the particles, so freeing
+// it before every other step must leave the run bit for bit the same.
+TEST_CASE("leapfrog integrator: freeing the kept start copy does not change the run",
+          "[integrator][leapfrog]") {
+  const double dt = 1e-8;
+  const int steps = 40;
+  const auto kept = velocity_after(sph::Integrator::kLeapfrog, dt, steps);
+  sph::Solver solver(bar_setup(sph::Integrator::kLeapfrog), standing_wave());
+  for (int k = 0; k < steps; ++k) {
+    if (k % 2 == 1) solver.release_scratch();
+    REQUIRE(solver.step(dt).dt == dt);
+  }
+  const auto& p = std::as_const(solver).particles();
+  const auto& v = p.real("velocity");
+  CHECK(std::vector<double>(v.begin(), v.begin() + std::ptrdiff_t(p.owned())) == kept);
+}
