@@ -45,17 +45,16 @@ struct SlabCloud {
   }
 };
 
-// nanoflann result set: appends the particle indices within the radius, self excluded, to a
-// list (no intermediate vector of index-distance pairs).
+// nanoflann result set: appends the particle indices within the radius to a list (no
+// intermediate vector of index-distance pairs).
 struct ListSink {
   using DistanceType = double;
   using IndexType = std::size_t;
   double r2;
   const std::uint32_t* idx;
-  std::uint32_t self;
   std::vector<std::uint32_t>* out;
   bool addPoint(double d2, std::size_t k) {
-    if (d2 < r2 && idx[k] != self) out->push_back(idx[k]);
+    if (d2 < r2) out->push_back(idx[k]);
     return true;
   }
   double worstDist() const { return r2; }
@@ -113,15 +112,28 @@ class SlabTrees {
   SlabTrees(const SlabTrees&) = delete;  // the trees refer to clouds_
   SlabTrees& operator=(const SlabTrees&) = delete;
 
-  // Appends the points within sqrt(r2) of q (particle `self` excluded) to out, unsorted.
-  void query(const double* q, double r2, std::uint32_t self,
-             std::vector<std::uint32_t>& out) const {
+  // Appends the points within sqrt(r2) of q to out, unsorted.
+  void query(const double* q, double r2, std::vector<std::uint32_t>& out) const {
     const nanoflann::SearchParams params(32, 0.0f, false);
     for (std::size_t s = 0; s < clouds_.size(); ++s) {
       if (!trees_[s] || !(squared_distance_to<D>(clouds_[s].box, q) < r2)) continue;
-      ListSink sink{r2, clouds_[s].idx, self, &out};
+      ListSink sink{r2, clouds_[s].idx, &out};
       trees_[s]->findNeighbors(sink, q, params);
     }
+  }
+
+  // Calls f(point) for every point, slab after slab, each slab in its tree's leaf order (the
+  // order nanoflann keeps its points in: consecutive points are close in space).
+  template <class F>
+  void for_each_in_tree_order(F&& f) const {
+    for (std::size_t s = 0; s < clouds_.size(); ++s)
+      if (trees_[s])
+        for (const std::uint32_t k : trees_[s]->vAcc)
+          f(clouds_[s].idx[k]);
+  }
+
+  std::size_t size() const {
+    return order_.size();
   }
 
  private:

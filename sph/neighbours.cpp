@@ -21,14 +21,81 @@ constexpr double kSpareFactor = 1.05;  // buffer size over the previous list's m
 // the centred bound would gain nothing: the bound about 0 alone is used.
 constexpr std::size_t kMaxMirrorsForCentring = 4;
 
-// Rows searched on threads, each thread a contiguous block of rows into its own flat buffer
+// Queries are searched in groups of nearby ones: one tree search per group, about the group's
+// centre with the radius grown by the group's own radius, gives candidates that hold every
+// group member's neighbours; a member's list is then its candidates within the radius, taken
+// in one vectorisable pass. The tree is walked once per group instead of once per query, and
+// the candidates are sorted once per group, which sorts every member's list. At most
+// kGroupSize queries, all within kGroupSpan search radii of the group's first, so the
+// candidates stay a few times the list length. Measured on the Taylor bar in 3D and the glass
+// scene in RZ: docs/benchmarks.md, "Grouped neighbour search".
+constexpr std::size_t kGroupSize = 16;
+constexpr double kGroupSpan = 1.0;
+// Widens the candidate radius so that rounding cannot drop a neighbour at the edge: a point
+// within r of a member is within r + rho of the centre exactly, and the computed distances
+// differ from the exact ones by a few ulp.
+constexpr double kCandidateMargin = 1e-9;
+
+// Rows searched on threads, each thread a contiguous run of groups into its own flat buffer
 // (no per-particle vectors: the temporaries are one copy of the lists, not a heap block per
-// particle, part of the 1 KB per particle budget).
+// particle, part of the 1 KB per particle budget). Query k's list is block_of[k]'s block from
+// at[k], counts[k + 1] long.
 struct SearchBlocks {
   std::vector<std::vector<std::uint32_t>> blocks;  // per thread
-  std::vector<std::size_t> counts;                 // counts[k + 1]: row k's list length
+  std::vector<std::size_t> counts;                 // counts[k + 1]: query k's list length
+  std::vector<std::size_t> at;
+  std::vector<std::uint16_t> block_of;  // thread numbers: at most 65536 threads
   std::size_t threads = 1;
 };
+
+// The query numbers k (point rows[k], or k when rows is null) in the trees' leaf order.
+template <int D>
+std::vector<std::uint32_t> queries_in_tree_order(const detail::SlabTrees<D>& trees,
+                                                 const std::uint32_t* rows, std::size_t n) {
+  std::vector<std::uint32_t> order;
+  order.reserve(n);
+  if (!rows) {
+    trees.for_each_in_tree_order([&](std::uint32_t p) {
+      if (p < n) order.push_back(p);
+    });
+    return order;
+  }
+  std::vector<std::uint32_t> query_of(trees.size(), UINT32_MAX);
+  for (std::size_t k = 0; k < n; ++k)
+    query_of[rows[k]] = std::uint32_t(k);
+  trees.for_each_in_tree_order([&](std::uint32_t p) {
+    if (query_of[p] != UINT32_MAX) order.push_back(query_of[p]);
+  });
+  return order;
+}
+
+template <int D>
+double squared_distance(const double* a, const double* b) {
+  double d2 = 0.0;
+  for (std::size_t c = 0; c < std::size_t(D); ++c) {
+    const double d = a[c] - b[c];
+    d2 += d * d;
+  }
+  return d2;
+}
+
+// One thread's scratch for the groups it searches.
+struct GroupScratch {
+  std::vector<std::uint32_t> candidates;
+  std::vector<double> position;  // candidate coordinates, axis-major (SoA)
+  std::vector<double> d2;
+  std::vector<std::uint32_t> list;  // one member's list
+};
+
+// Makes room for `need` entries in a thread's buffer after `done` of its `total` queries: the
+// room for all of them at the mean length so far, so that the buffer is not doubled near its
+// end (a copy and twice the memory) when it was reserved short, or not at all (a first build).
+void reserve_for(std::vector<std::uint32_t>& buf, std::size_t need, std::size_t done,
+                 std::size_t total) {
+  if (need <= buf.capacity()) return;
+  const double mean = double(need) / double(done);
+  buf.reserve(std::max(need, std::size_t(kSpareFactor * mean * double(total))));
+}
 
 // Searches rows[0, n) (rows == nullptr: the rows 0 .. n - 1) within sqrt(r2), each list sorted;
 // the buffers are sized for per_query entries a row.
@@ -39,6 +106,11 @@ SearchBlocks search_rows(const detail::SlabTrees<D>& trees, const double* x,
   SearchBlocks out;
   out.blocks.resize(std::size_t(n_threads));
   out.counts.assign(n + 1, 0);
+  out.at.resize(n);
+  out.block_of.resize(n);
+  const std::vector<std::uint32_t> order = queries_in_tree_order(trees, rows, n);
+  const auto point = [&](std::uint32_t k) { return rows ? rows[k] : k; };
+  const double r = std::sqrt(r2), span2 = kGroupSpan * kGroupSpan * r2;
 #pragma omp parallel num_threads(n_threads)
   {
     const std::size_t t = std::size_t(omp_get_thread_num());
@@ -47,38 +119,81 @@ SearchBlocks search_rows(const detail::SlabTrees<D>& trees, const double* x,
     const std::size_t lo = n * t / out.threads, hi = n * (t + 1) / out.threads;
     auto& buf = out.blocks[t];
     buf.reserve(std::size_t(per_query * double(hi - lo)));
-    for (std::size_t k = lo; k < hi; ++k) {
-      const std::uint32_t i = rows ? rows[k] : std::uint32_t(k);
-      const std::size_t begin = buf.size();
-      trees.query(x + std::size_t(i) * D, r2, i, buf);
-      std::sort(buf.begin() + std::ptrdiff_t(begin), buf.end());
-      out.counts[k + 1] = buf.size() - begin;
+    GroupScratch g;
+    for (std::size_t first = lo, end; first < hi; first = end) {
+      const double* x0 = x + std::size_t(point(order[first])) * D;
+      for (end = first + 1; end < hi && end - first < kGroupSize; ++end)
+        if (squared_distance<D>(x + std::size_t(point(order[end])) * D, x0) > span2) break;
+      // The group's centre (its bounding box's) and radius.
+      double lo_c[D], hi_c[D], centre[D];
+      std::copy_n(x0, D, lo_c);
+      std::copy_n(x0, D, hi_c);
+      for (std::size_t k = first + 1; k < end; ++k)
+        for (std::size_t a = 0; a < std::size_t(D); ++a) {
+          const double v = x[std::size_t(point(order[k])) * D + a];
+          lo_c[a] = std::min(lo_c[a], v);
+          hi_c[a] = std::max(hi_c[a], v);
+        }
+      for (std::size_t a = 0; a < std::size_t(D); ++a)
+        centre[a] = 0.5 * (lo_c[a] + hi_c[a]);
+      double rho2 = 0.0;
+      for (std::size_t k = first; k < end; ++k)
+        rho2 = std::max(rho2, squared_distance<D>(x + std::size_t(point(order[k])) * D, centre));
+      const double reach = (r + std::sqrt(rho2)) * (1.0 + kCandidateMargin);
+      g.candidates.clear();
+      trees.query(centre, reach * reach, g.candidates);
+      std::sort(g.candidates.begin(), g.candidates.end());
+      const std::size_t m = g.candidates.size();
+      g.position.resize(m * D);
+      g.d2.resize(m);
+      g.list.resize(m);
+      for (std::size_t j = 0; j < m; ++j)
+        for (std::size_t a = 0; a < std::size_t(D); ++a)
+          g.position[a * m + j] = x[std::size_t(g.candidates[j]) * D + a];
+      for (std::size_t k = first; k < end; ++k) {
+        const std::uint32_t self = point(order[k]);
+        const double* q = x + std::size_t(self) * D;
+        // The same operations as nanoflann's L2 distance, so the same lists as its search.
+        for (std::size_t j = 0; j < m; ++j) {
+          double d2 = 0.0;
+          for (std::size_t a = 0; a < std::size_t(D); ++a) {
+            const double d = q[a] - g.position[a * m + j];
+            d2 += d * d;
+          }
+          g.d2[j] = d2;
+        }
+        std::size_t count = 0;
+        for (std::size_t j = 0; j < m; ++j) {
+          g.list[count] = g.candidates[j];
+          count += std::size_t(g.d2[j] < r2) & std::size_t(g.candidates[j] != self);
+        }
+        reserve_for(buf, buf.size() + count, k + 1 - lo, hi - lo);
+        out.at[order[k]] = buf.size();
+        buf.insert(buf.end(), g.list.begin(), g.list.begin() + std::ptrdiff_t(count));
+        out.counts[order[k] + 1] = count;
+        out.block_of[order[k]] = std::uint16_t(t);
+      }
     }
   }
   return out;
 }
 
-// The searched lists as one CSR list: offsets (n + 1, prefix sums of the counts) and indices,
-// the blocks freed as they are copied.
+// The searched lists as one CSR list: offsets (n + 1, prefix sums of the counts) and indices;
+// the blocks are freed once copied.
 void gather(SearchBlocks& s, std::vector<std::size_t>& offsets,
             std::vector<std::uint32_t>& indices) {
-  const std::size_t n = s.counts.size() - 1, nt = s.threads;
-  std::vector<std::size_t> block_base(nt + 1, 0);
-  for (std::size_t b = 0; b < nt; ++b)
-    block_base[b + 1] = block_base[b] + s.blocks[b].size();
+  const std::size_t n = s.counts.size() - 1;
   offsets.resize(n + 1);
   offsets[0] = 0;
-  indices.resize(block_base[nt]);
-#pragma omp parallel for schedule(static, 1) num_threads(int(nt))
-  for (std::size_t t = 0; t < nt; ++t) {
-    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    std::size_t end = block_base[t];
-    for (std::size_t k = lo; k < hi; ++k)
-      offsets[k + 1] = end += s.counts[k + 1];
-    std::copy(s.blocks[t].begin(), s.blocks[t].end(),
-              indices.begin() + std::ptrdiff_t(block_base[t]));
-    std::vector<std::uint32_t>().swap(s.blocks[t]);
-  }
+  for (std::size_t k = 0; k < n; ++k)
+    offsets[k + 1] = offsets[k] + s.counts[k + 1];
+  indices.resize(offsets[n]);
+#pragma omp parallel for schedule(static) num_threads(int(s.threads)) if (s.threads > 1)
+  for (std::size_t k = 0; k < n; ++k)
+    std::copy_n(s.blocks[s.block_of[k]].data() + s.at[k], s.counts[k + 1],
+                indices.data() + offsets[k]);
+  for (auto& b : s.blocks)
+    std::vector<std::uint32_t>().swap(b);
 }
 
 // A CSR list of some rows (ascending), as gather() leaves it.

@@ -52,6 +52,27 @@ std::vector<double> lattice_cloud(int per_side, double dx) {
   return x;
 }
 
+// Tight clusters far apart plus isolated points: the queries are searched in groups of nearby
+// ones (neighbours.cpp), so groups here end at the span limit, hold one point, or sit inside a
+// cluster where every candidate is a neighbour.
+template <int D>
+std::vector<double> clustered_cloud(unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> far(-10.0, 10.0), near(-0.05, 0.05);
+  std::vector<double> x;
+  for (int c = 0; c < 5; ++c) {
+    double centre[D];
+    for (auto& v : centre)
+      v = far(rng);
+    for (int k = 0; k < 200; ++k)
+      for (int a = 0; a < D; ++a)
+        x.push_back(centre[a] + near(rng));
+  }
+  for (int k = 0; k < 100 * D; ++k)
+    x.push_back(far(rng));
+  return x;
+}
+
 }  // namespace
 
 TEST_CASE("neighbour list equals brute force on random clouds", "[neighbours]") {
@@ -60,6 +81,12 @@ TEST_CASE("neighbour list equals brute force on random clouds", "[neighbours]") 
   check_against_brute_force<3>(random_cloud<3>(2000, 3), 2000, 0.25);
   // Queries over a prefix only (owned particles; the rest are ghosts).
   check_against_brute_force<3>(random_cloud<3>(2000, 4), 700, 0.25);
+}
+
+TEST_CASE("neighbour list equals brute force on clustered clouds", "[neighbours]") {
+  check_against_brute_force<2>(clustered_cloud<2>(7), 1100, 0.03);
+  check_against_brute_force<3>(clustered_cloud<3>(8), 1100, 0.03);
+  check_against_brute_force<3>(clustered_cloud<3>(9), 600, 4.0);  // groups span clusters
 }
 
 TEST_CASE("neighbour list equals brute force for any slab count", "[neighbours]") {
