@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "sph/row_loops.hpp"
+
 namespace sphimpact::sph {
 
 namespace {
@@ -704,19 +706,19 @@ void GeometrySolver<G>::forces(Rates& r) {
   planar_art_stress_.resize(art_stress ? n_rows : 0);
   tensile_rows_.resize(art_stress ? n_rows : 0);
   // Owned rows not written since the last evaluation keep their terms (functions of p, s, rho
-  // and r only); dynamic, as the rows computed cluster in index ranges.
-#pragma omp parallel for schedule(dynamic, kRowChunk) if (n_rows >= kMinParallelParticles)
-  for (std::size_t j = 0; j < n_rows; ++j) {
-    if (j < n_owned_ && !rows_written_[j]) continue;
-    Mat3 s = -w.p[j] * Mat3::Identity();
-    if (w.s) s += tensor_from6(w.s + 6 * j);
-    stress_[j] = G::in_plane(s);
-    if (art_stress) {
-      planar_art_stress_[j] =
-          G::in_plane(artificial_stress(s, w.rho[j], num.artificial_stress)) / ring_w_[j];
-      tensile_rows_[j] = (planar_art_stress_[j].array() != 0.0).any();
-    }
-  }
+  // and r only); with dormant rows the rows computed cluster in index ranges (for_rows).
+  for_rows(n_rows, r.n_dormant == 0, kRowChunk, n_rows >= kMinParallelParticles,
+           [&](std::size_t j) {
+             if (j < n_owned_ && !rows_written_[j]) return;
+             Mat3 s = -w.p[j] * Mat3::Identity();
+             if (w.s) s += tensor_from6(w.s + 6 * j);
+             stress_[j] = G::in_plane(s);
+             if (art_stress) {
+               planar_art_stress_[j] =
+                   G::in_plane(artificial_stress(s, w.rho[j], num.artificial_stress)) / ring_w_[j];
+               tensile_rows_[j] = (planar_art_stress_[j].array() != 0.0).any();
+             }
+           });
   const bool switched_viscosity = num.balsara || num.viscosity_compression_switch;
   if (switched_viscosity) {  // ghosts take their source's factor
     balsara_rows_.resize(n_rows);
@@ -954,32 +956,32 @@ void GeometrySolver<G>::material_update(const Particles& start, const Rates& r, 
     const auto& idx = members_[k];
     std::visit(
         [&](const auto& law) {
-    // Dynamic: dormant particles (skipped) cluster in space, hence in index ranges.
-#pragma omp parallel for schedule(dynamic, kMaterialChunk) if (n_owned_ >= kMinParallelParticles)
-          for (std::size_t n = 0; n < idx.size(); ++n) {
-            const std::size_t i = idx[n];
-            if (r.dormant[i]) continue;
-            material::PointState st;
-            st.rho = w.rho[i];
-            st.e = w.e[i];
-            if (s0) st.s = tensor_from6(s0 + 6 * i);
-            if (c0) st.c = c0[i];
-            if (S0) st.S = S0[i];
-            if (ep0) st.eps_p = ep0[i];
-            material::StepKinematics kin;
-            const Mat3 g = r.velocity_gradient(i);
-            kin.D = 0.5 * (g + g.transpose());
-            kin.W = 0.5 * (g - g.transpose());
-            kin.dt = tau;
-            try {
-              law.update(st, kin);
-            } catch (const std::exception& err) {
+          // With dormant rows (skipped) the rows computed cluster in index ranges (for_rows).
+          for_rows(idx.size(), r.n_dormant == 0, kMaterialChunk, n_owned_ >= kMinParallelParticles,
+                   [&](std::size_t n) {
+                     const std::size_t i = idx[n];
+                     if (r.dormant[i]) return;
+                     material::PointState st;
+                     st.rho = w.rho[i];
+                     st.e = w.e[i];
+                     if (s0) st.s = tensor_from6(s0 + 6 * i);
+                     if (c0) st.c = c0[i];
+                     if (S0) st.S = S0[i];
+                     if (ep0) st.eps_p = ep0[i];
+                     material::StepKinematics kin;
+                     const Mat3 g = r.velocity_gradient(i);
+                     kin.D = 0.5 * (g + g.transpose());
+                     kin.W = 0.5 * (g - g.transpose());
+                     kin.dt = tau;
+                     try {
+                       law.update(st, kin);
+                     } catch (const std::exception& err) {
 #pragma omp critical(sph_material_failure)
-              if (i < failed) failed = i, failure = err.what();
-              continue;
-            }
-            w.store(i, st);
-          }
+                       if (i < failed) failed = i, failure = err.what();
+                       return;
+                     }
+                     w.store(i, st);
+                   });
         },
         setup_.materials[k].law);
     if (failed != std::numeric_limits<std::size_t>::max())

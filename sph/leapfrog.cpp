@@ -10,6 +10,7 @@
 // evaluation in the drift, h drifted after both loops.
 #include <fmt/format.h>
 
+#include <omp.h>
 #include <algorithm>
 #include <atomic>
 
@@ -226,25 +227,37 @@ const Particles& GeometrySolver<G>::kept_start_copy() {
   const std::size_t n_rows = p_.size();
   start_.resize(n_rows);
   start_.set_owned(n_owned_);
-  // Every row changed (no dormant rows): one copy of each field.
+  // Each thread copies a contiguous slice of the changed rows (all owned rows when every row
+  // changed) in every field, and of the ghost rows: the slices the row loops take, so a thread
+  // copies rows its own cache holds. (A field per thread, as copy_on_threads does, left each
+  // whole field in one core's cache, and the other core's writes to it then waited on
+  // invalidations.)
   const bool all = changed_rows_.size() == n_owned_;
-  const auto update = [&](auto& to, const auto& from) {
-    const std::size_t nc = from.components();
-    if (!all)
-      for (const std::uint32_t i : changed_rows_)
-        std::copy_n(from.data.begin() + std::ptrdiff_t(i * nc), nc,
-                    to.data.begin() + std::ptrdiff_t(i * nc));
-    const std::size_t first = all ? 0 : n_owned_ * nc;  // the ghost rows, or all
-    std::copy(from.data.begin() + std::ptrdiff_t(first), from.data.end(),
-              to.data.begin() + std::ptrdiff_t(first));
-  };
-  const std::size_t n_real = reals.size(), n_fields = n_real + ints.size();
-#pragma omp parallel for schedule(dynamic, 1) if (threads)
-  for (std::size_t k = 0; k < n_fields; ++k) {
-    if (k < n_real)
+  const std::size_t n_changed = all ? n_owned_ : changed_rows_.size(), n_ghost = n_rows - n_owned_;
+#pragma omp parallel if (threads)
+  {
+    const std::size_t nt = std::size_t(omp_get_num_threads()),
+                      t = std::size_t(omp_get_thread_num());
+    const std::size_t lo = n_changed * t / nt, hi = n_changed * (t + 1) / nt;
+    const std::size_t g_lo = n_owned_ + n_ghost * t / nt, g_hi = n_owned_ + n_ghost * (t + 1) / nt;
+    const auto update = [&](auto& to, const auto& from) {
+      const std::size_t nc = from.components();
+      const auto row_range = [&](std::size_t a, std::size_t b) {
+        std::copy(from.data.begin() + std::ptrdiff_t(a * nc),
+                  from.data.begin() + std::ptrdiff_t(b * nc),
+                  to.data.begin() + std::ptrdiff_t(a * nc));
+      };
+      if (all)
+        row_range(lo, hi);
+      else
+        for (std::size_t k = lo; k < hi; ++k)
+          row_range(changed_rows_[k], changed_rows_[k] + 1);
+      row_range(g_lo, g_hi);
+    };
+    for (std::size_t k = 0; k < reals.size(); ++k)
       update(start_.real_fields()[k], *reals[k]);
-    else
-      update(start_.int_fields()[k - n_real], *ints[k - n_real]);
+    for (std::size_t k = 0; k < ints.size(); ++k)
+      update(start_.int_fields()[k], *ints[k]);
   }
   return start_;
 }

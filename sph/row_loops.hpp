@@ -1,0 +1,29 @@
+// A row loop on the threads with the schedule its work calls for.
+#pragma once
+
+#include <cstddef>
+
+namespace sphimpact::sph {
+
+// Runs body(i) for every i in [0, n). When every row does work (uniform), a static partition:
+// the contiguous slices the other row loops take (the pair loops run static over the active
+// rows), so each thread writes rows its own cache holds. Dynamic chunks when only some rows do
+// work and those cluster in index ranges (dormant rows skipped), for balance. Why the affinity
+// matters: with dynamic chunks in the material update and the force loop's stress terms, the
+// material stage of the glass scene at 1e5 particles took as long on 2 threads as on 1 (0.21 s
+// over 20 steps, docs/benchmarks.md "Session 9"): a core writing lines that the other core has
+// read waits for their invalidation.
+template <class Body>
+void for_rows(std::size_t n, bool uniform, std::size_t chunk, bool threads, Body&& body) {
+  if (uniform) {
+#pragma omp parallel for schedule(static) if (threads)
+    for (std::size_t i = 0; i < n; ++i)
+      body(i);
+  } else {
+#pragma omp parallel for schedule(dynamic, chunk) if (threads)
+    for (std::size_t i = 0; i < n; ++i)
+      body(i);
+  }
+}
+
+}  // namespace sphimpact::sph
