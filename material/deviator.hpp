@@ -26,24 +26,8 @@ inline void clean_deviator(Mat3& s) {
 }
 
 // Jaumann rotation over dt, then the elastic trial 2 G D' dt (the order of the contract).
-// The rotation s + dt (W s - s W) is written out element by element. As the Eigen expression
-// `s += k.dt * (k.W * s - s * k.W)` it compiled to an out-of-line loop that stalled on its
-// loads of W (which the caller has just stored), and the whole material stage ran twice as slow
-// in a 2-thread process (serial or not: 0.41 s against 0.21 s over 20 steps of the glass scene
-// at 1e5 particles), no faster on 2 threads than on 1. The same sums in the same order as that
-// expression: the same bits.
 inline void rotate_and_trial(Mat3& s, const StepKinematics& k, double G) {
-  Mat3 rotated;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) {
-      double ws = 0.0, sw = 0.0;
-      for (int c = 0; c < 3; ++c) {
-        ws += k.W(a, c) * s(c, b);
-        sw += s(a, c) * k.W(c, b);
-      }
-      rotated(a, b) = s(a, b) + k.dt * (ws - sw);
-    }
-  s = rotated;
+  s += k.dt * (k.W * s - s * k.W);
   s += (2.0 * G * k.dt) * deviatoric_part(k.D);
   clean_deviator(s);
 }
