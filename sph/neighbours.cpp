@@ -103,6 +103,8 @@ template <int D>
 SearchBlocks search_rows(const detail::SlabTrees<D>& trees, const double* x,
                          const std::uint32_t* rows, std::size_t n, double r2, int n_threads,
                          double per_query) {
+  if (n_threads > int(UINT16_MAX) + 1)
+    throw std::length_error("neighbour search: at most 65536 threads");
   SearchBlocks out;
   out.blocks.resize(std::size_t(n_threads));
   out.counts.assign(n + 1, 0);
