@@ -15,28 +15,9 @@
 #include <atomic>
 
 #include "sph/geometry_solver.hpp"
+#include "sph/row_loops.hpp"
 
 namespace sphimpact::sph {
-
-namespace {
-// f(i) for each row i of `rows` (ascending and distinct, among the n owned ones) on the
-// threads. The integrator's updates visit only the rows with a non-zero rate, so that the
-// others are not written at all (a dormant row ends the step bit for bit as it started) and
-// cost nothing; with every row listed (no dormant rows), a plain loop over 0 .. n - 1.
-template <class F>
-void for_each_row(const std::vector<std::uint32_t>& rows, std::size_t n, F&& f) {
-  const std::size_t m = rows.size();
-  if (m == n) {
-#pragma omp parallel for schedule(static) if (n >= kMinParallelParticles)
-    for (std::size_t i = 0; i < n; ++i)
-      f(i);
-  } else {
-#pragma omp parallel for schedule(static) if (m >= kMinParallelParticles)
-    for (std::size_t k = 0; k < m; ++k)
-      f(std::size_t(rows[k]));
-  }
-}
-}  // namespace
 
 // v = v_h = v_n + dt/2 a_n, x_n+1 = x_n + dt (v_h + XSPH) (fixed particles: a = 0). The XSPH
 // term is the last evaluation's (rates_n_.dxdt holds it alone, see keep_xsph_term): the drift
@@ -147,9 +128,10 @@ void GeometrySolver<G>::leapfrog_evaluation(const Particles& start, double dt) {
     const double* de0 = rates_n_.dedt.data();
     // rho where the sums computed (drho/dt is 0 elsewhere), e where the last force loop did.
     if (setup_.numerics.density == DensityMode::kContinuity)
-      for_each_row(r.active, n_owned_,
+      for_each_row(r.active, n_owned_, kMinParallelParticles,
                    [&](std::size_t i) { w.rho[i] = rho0[i] + dt * r.drhodt[i]; });
-    for_each_row(rates_n_.active, n_owned_, [&](std::size_t i) { w.e[i] = e0[i] + dt * de0[i]; });
+    for_each_row(rates_n_.active, n_owned_, kMinParallelParticles,
+                 [&](std::size_t i) { w.e[i] = e0[i] + dt * de0[i]; });
   }
   if (setup_.numerics.density == DensityMode::kSummation) density_by_summation();
   material_update(start, r, dt);
@@ -162,7 +144,7 @@ void GeometrySolver<G>::leapfrog_evaluation(const Particles& start, double dt) {
     View w = view();
     const double* v0 = start.real("velocity").data();
     const double* a0 = rates_n_.dvdt.data();
-    for_each_row(rates_n_.active, n_owned_, [&](std::size_t i) {
+    for_each_row(rates_n_.active, n_owned_, kMinParallelParticles, [&](std::size_t i) {
       for (std::size_t a = i * D; a < (i + 1) * D; ++a)
         w.v[a] = v0[a] + dt * a0[a];
     });
@@ -197,7 +179,7 @@ void GeometrySolver<G>::leapfrog_kick(const Particles& start, double dt,
   const double* de1 = rates_h_.dedt.data();
   const double* h0 = start.real("h").data();
   const double* dh = rates_h_.with_dhdt ? rates_h_.dhdt.data() : nullptr;
-  for_each_row(rows, n_owned_, [&](std::size_t i) {
+  for_each_row(rows, n_owned_, kMinParallelParticles, [&](std::size_t i) {
     for (std::size_t a = i * D; a < (i + 1) * D; ++a)
       w.v[a] = v0[a] + 0.5 * dt * (a0[a] + a1[a]);
     w.e[i] = e0[i] + 0.5 * dt * (de0[i] + de1[i]);

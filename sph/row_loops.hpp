@@ -1,7 +1,9 @@
-// A row loop on the threads with the schedule its work calls for.
+// Row loops on the threads, with the schedule their work calls for.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace sphimpact::sph {
 
@@ -23,6 +25,26 @@ void for_rows(std::size_t n, bool uniform, std::size_t chunk, bool threads, Body
 #pragma omp parallel for schedule(dynamic, chunk) if (threads)
     for (std::size_t i = 0; i < n; ++i)
       body(i);
+  }
+}
+
+// f(i) for each row i of `rows` (ascending and distinct, among the n owned ones) on the
+// threads, from min_parallel rows up. The integrator's updates visit only the rows with a
+// non-zero rate, so that the others are not written at all (a dormant row ends the step bit for
+// bit as it started) and cost nothing; with every row listed (no dormant rows), a plain loop
+// over 0 .. n - 1.
+template <class F>
+void for_each_row(const std::vector<std::uint32_t>& rows, std::size_t n, std::size_t min_parallel,
+                  F&& f) {
+  const std::size_t m = rows.size();
+  if (m == n) {
+#pragma omp parallel for schedule(static) if (n >= min_parallel)
+    for (std::size_t i = 0; i < n; ++i)
+      f(i);
+  } else {
+#pragma omp parallel for schedule(static) if (m >= min_parallel)
+    for (std::size_t k = 0; k < m; ++k)
+      f(std::size_t(rows[k]));
   }
 }
 
