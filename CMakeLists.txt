@@ -15,8 +15,25 @@ option(SPHIMPACT_WERROR "Treat warnings as errors (CI)" OFF)
 option(SPHIMPACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SPHIMPACT_TESTS "Build the test suite" ON)
 option(SPHIMPACT_FUZZ "Build the libFuzzer targets (clang; see tests/fuzz/run.sh)" OFF)
+option(SPHIMPACT_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No contraction of a * b + c into one fused multiply-add (GCC contracts by default, also in ISO
+# mode, once -march enables FMA): the rounding follows the source, so pair terms written
+# antisymmetric stay antisymmetric to the bit.
+add_compile_options(-ffp-contract=off)
+if(SPHIMPACT_NATIVE)
+  # AVX2/AVX-512 encodings and Eigen's wider packets: glass RZ 1e5 particle-steps/s +8%, Taylor
+  # 3D +10% (docs/benchmarks.md, session 10). Results differ from the portable build's at
+  # round-off (Eigen's wider packets sum in another order: 1e-13 of each field after 150 steps
+  # of the Taylor 3D, concrete, plate and Sod scenes); on one machine they do not depend on the
+  # thread count. Off: a binary that runs on any x86-64.
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native SPHIMPACT_HAS_MARCH_NATIVE)
+  if(SPHIMPACT_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 if(SPHIMPACT_WERROR)
   add_compile_options(-Werror)
 endif()

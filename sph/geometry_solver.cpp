@@ -410,16 +410,44 @@ bool GeometrySolver<G>::dormancy_applies() const {
 // evolving (differences ~1e-20 of the scales, lost in round-off when the wave arrives; the
 // test measures them). A dormant particle still votes CFL with its unchanged sound speed;
 // ghost rows are quiet by their own (mirrored) fields. Summation density is excluded.
+// Rigid motion (kMoving, the leapfrog): a body in uniform motion ahead of its own wave, such as
+// the rod of the glass scene before the impact's wave climbs it, has the same zero pair terms
+// as rows at rest when every listed row moves with the same velocity (moves_with): dv/dt,
+// drho/dt, de/dt and the strain rate are zero (to the same 1e-20), dx/dt = v. Such a row is
+// drifted by the leapfrog (x + dt v, its v kept by the kicks' zero rates: the operations of
+// the full computation, so the same bits) and otherwise skipped. In RZ the radial velocity
+// must be quiet: v_r / r is the hoop strain rate.
 template <class G>
-bool GeometrySolver<G>::quiet_row(const View& w, std::size_t j) const {
+std::uint8_t GeometrySolver<G>::quiet_row(const View& w, std::size_t j) const {
   const double v_tol = kQuietFraction * w.cs[j];
   const double s_tol = kQuietFraction * w.rho[j] * w.cs[j] * w.cs[j];
-  bool q = std::abs(w.p[j]) <= s_tol && (!w.dc || w.dc[j] == 0.0);
-  for (int k = 0; k < D && q; ++k)
-    q = std::abs(w.v[j * D + std::size_t(k)]) <= v_tol;
-  for (int k = 0; k < 6 && q && w.s; ++k)
-    q = std::abs(w.s[j * 6 + std::size_t(k)]) <= s_tol;
-  return q;
+  bool unstressed = std::abs(w.p[j]) <= s_tol && (!w.dc || w.dc[j] == 0.0);
+  for (int k = 0; k < 6 && unstressed && w.s; ++k)
+    unstressed = std::abs(w.s[j * 6 + std::size_t(k)]) <= s_tol;
+  if (!unstressed) return kStirred;
+  bool at_rest = true, rigid = true;
+  for (int k = 0; k < D; ++k) {
+    const bool slow = std::abs(w.v[j * D + std::size_t(k)]) <= v_tol;
+    at_rest = at_rest && slow;
+    if (G::axisymmetric && k == 0) rigid = slow;
+  }
+  if (at_rest) return kAtRest;
+  return moving_dormancy() && rigid ? kMoving : kStirred;
+}
+
+template <class G>
+void GeometrySolver<G>::list_active_and_moving(Rates& r) {
+  r.active.clear();
+  r.moving.clear();
+  r.active.reserve(n_owned_);
+  r.n_dormant = 0;
+  for (std::size_t i = 0; i < n_owned_; ++i) {
+    if (!r.dormant[i])
+      r.active.push_back(std::uint32_t(i));
+    else if (++r.n_dormant, quiet_rows_[i] == kMoving)
+      r.moving.push_back(std::uint32_t(i));
+  }
+  last_dormant_ = r.n_dormant;
 }
 
 template <class G>
@@ -432,8 +460,6 @@ void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) 
   }
   r.quiet.assign(n_owned_, 0);
   r.dormant.assign(n_owned_, 0);
-  r.active.clear();
-  r.n_dormant = 0;
   View w = view();
   const std::size_t n_rows = p_.size();
   quiet_rows_.resize(n_rows);
@@ -457,40 +483,39 @@ void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) 
     r.dormant[i] = quiet_rows_[i] && (!start_quiet || start_quiet[i]);
     candidates += r.dormant[i];
   }
-  const std::size_t stirred =
-      n_owned_ - std::size_t(std::count(quiet_rows_.begin(),
-                                        quiet_rows_.begin() + std::ptrdiff_t(n_owned_), 1));
+  const std::size_t stirred = std::size_t(
+      std::count(quiet_rows_.begin(), quiet_rows_.begin() + std::ptrdiff_t(n_owned_), kStirred));
   const bool scatter = stirred < candidates;
   if (scatter) {
     // Dynamic: the stirred rows cluster in index ranges (the rod, the contact zone), so equal
     // halves of the rows are unequal work (static at 1e5: 7 and 58 instructions per particle
-    // and step on the two threads).
+    // and step on the two threads). A moving row wakes the rows at rest it lists.
 #pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
     for (std::size_t j = 0; j < n_owned_; ++j) {
-      if (quiet_rows_[j]) continue;
+      if (quiet_rows_[j] == kAtRest) continue;
       for (std::uint32_t i : nl_.of(j))
-        if (i < n_owned_)
+        if (i < n_owned_ && (quiet_rows_[j] == kStirred || quiet_rows_[i] == kAtRest))
           std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
     }
   }
+  // A candidate at rest reads its ghost neighbours (all with the gather); a moving one its
+  // whole list, which must move with it.
 #pragma omp parallel for schedule(static) if (threads)
   for (std::size_t i = 0; i < n_owned_; ++i) {
     if (!r.dormant[i]) continue;
     const auto list = nl_.of(i);
+    if (quiet_rows_[i] == kMoving) {
+      r.dormant[i] = std::all_of(list.begin(), list.end(),
+                                 [&](std::uint32_t j) { return moves_with(w, i, j); });
+      continue;
+    }
     for (auto j = list.rbegin(); j != list.rend() && (!scatter || *j >= n_owned_); ++j)
-      if (!quiet_rows_[*j]) {
+      if (quiet_rows_[*j] != kAtRest) {
         r.dormant[i] = 0;
         break;
       }
   }
-  r.active.reserve(n_owned_);
-  for (std::size_t i = 0; i < n_owned_; ++i) {
-    if (r.dormant[i])
-      ++r.n_dormant;
-    else
-      r.active.push_back(std::uint32_t(i));
-  }
-  last_dormant_ = r.n_dormant;
+  list_active_and_moving(r);
 }
 
 // Velocity gradient (raw for continuity, corrected for the material), XSPH and Balsara.
@@ -498,17 +523,21 @@ template <class G>
 void GeometrySolver<G>::update_row_weights() {
   const View w = view();
   const std::size_t n_rows = p_.size();
+  // Owned rows not written since the last evaluation keep x and rho, so their weights (as the
+  // force stage keeps their stress terms); every row when the flags are not kept.
+  const bool all = rows_written_.size() != n_owned_ || eta_.size() < n_owned_;
   eta_.resize(n_rows);
   volume_.resize(n_rows);
   inv_eta_.resize(n_rows);
   ring_w_.resize(n_rows);
-#pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
-  for (std::size_t j = 0; j < n_rows; ++j) {
-    ring_w_[j] = ring_weight(w.x + j * D);
-    eta_[j] = w.rho[j] * ring_w_[j];
-    volume_[j] = w.m[j] / eta_[j];
-    inv_eta_[j] = 1.0 / eta_[j];
-  }
+  for_rows(n_rows, all || last_dormant_ == 0, kRowChunk, n_rows >= kMinParallelParticles,
+           [&](std::size_t j) {
+             if (!all && j < n_owned_ && !rows_written_[j]) return;
+             ring_w_[j] = ring_weight(w.x + j * D);
+             eta_[j] = w.rho[j] * ring_w_[j];
+             volume_[j] = w.m[j] / eta_[j];
+             inv_eta_[j] = 1.0 / eta_[j];
+           });
 }
 
 template <class G>
@@ -1429,13 +1458,15 @@ void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
   r.dormant.assign(n_owned_, 0);
   r.quiet.assign(n_owned_, 0);  // not read: every row counts as written after a restore
   r.active.clear();
+  r.moving.clear();
   r.n_dormant = 0;
+  const View w = view();
   for (std::size_t i = 0; i < n_owned_; ++i) {
     r.dormant[i] = dormant[i] != 0.0;
-    if (r.dormant[i])
-      ++r.n_dormant;
-    else
+    if (!r.dormant[i])
       r.active.push_back(std::uint32_t(i));
+    else if (++r.n_dormant, quiet_row(w, i) == kMoving)  // the leapfrog's drift takes them
+      r.moving.push_back(std::uint32_t(i));
   }
   rates_valid_ = true;
   rates_at_start_ = false;

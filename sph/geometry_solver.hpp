@@ -134,6 +134,10 @@ constexpr std::size_t kMinParallelParticles =
 // 1e-4 is 1e-20), so the skipped values are lost in round-off once a wave arrives (measured:
 // glass scene at 2 us, largest difference 6e-15 of each field's largest value; find_dormant).
 constexpr double kQuietFraction = 1e-20;
+// A row's quiet class (GeometrySolver::quiet_row): stirred; quiet at rest; quiet in rigid
+// motion (unstressed and moving, |v| > f c: a projectile in flight ahead of its own wave; the
+// leapfrog only, and in RZ only along the axis, as radial motion strains the hoop).
+constexpr std::uint8_t kStirred = 0, kAtRest = 1, kMoving = 2;
 constexpr int kMaterialChunk = 256;         // particles per dynamic chunk of the material update
 constexpr int kDormantScatterChunk = 1024;  // rows per dynamic chunk of find_dormant's scatter
 constexpr int kRowChunk = 1024;  // rows per dynamic chunk of the per-row terms that skip rows
@@ -211,12 +215,15 @@ class GeometrySolver final : public SolverCore {
     }
     std::vector<double> balsara;
     std::size_t max_neighbours = 0, max_neighbours_at = 0;
-    // Dormant particles (find_dormant): quiet = the particle's own state is at rest and
-    // unstressed; dormant = quiet, every listed neighbour quiet, and quiet at the start of the
-    // step. A dormant particle's rates are exactly zero and its state is the start state, so
-    // sums, forces and the material law are skipped; `active` lists the others, ascending.
+    // Dormant particles (find_dormant): quiet = the particle's own state is unstressed and at
+    // rest or in rigid motion (quiet_row's class); dormant = quiet, every listed neighbour quiet
+    // in the same way (at rest; or moving with it: moves_with), and quiet at the start of the
+    // step. A dormant particle's rates are exactly zero but dx/dt = v, and its state is the
+    // start state but x, so sums, forces and the material law are skipped; `active` lists the
+    // others, ascending, `moving` the dormant rows in rigid motion, ascending (the leapfrog
+    // drifts them).
     std::vector<std::uint8_t> quiet, dormant;
-    std::vector<std::uint32_t> active;
+    std::vector<std::uint32_t> active, moving;
     std::size_t n_dormant = 0;
     // The active list of the previous evaluation into these rates: the only rows whose entries
     // can be non-zero before sums() and forces() write the active rows again.
@@ -229,6 +236,7 @@ class GeometrySolver final : public SolverCore {
     void set_all_active(std::size_t n) {
       quiet.assign(n, 0);
       dormant.assign(n, 0);
+      moving.clear();
       active.resize(n);
       for (std::size_t i = 0; i < n; ++i)
         active[i] = std::uint32_t(i);
@@ -306,7 +314,24 @@ class GeometrySolver final : public SolverCore {
   bool dormancy_applies() const;
   // start_quiet: the quiet flags of the step's start state (null: r is of the start state).
   void find_dormant(Rates& r, const std::uint8_t* start_quiet);
-  bool quiet_row(const View& w, std::size_t j) const;
+  // Row j's quiet class: kStirred, kAtRest or kMoving.
+  std::uint8_t quiet_row(const View& w, std::size_t j) const;
+  // Rigid motion (leapfrog only: its drift and kick give a dormant row x + dt v and the same v,
+  // as computing it would; the midpoint schemes advance x from dx/dt, which sums() writes).
+  bool moving_dormancy() const { return leapfrog(); }
+  // Row j, listed by the moving quiet row i, moves with it: quiet in rigid motion, of the same
+  // body, with the same velocity to kQuietFraction c_i. Then every pair term of i is a product
+  // with a (near) zero velocity difference or stress, as between rows at rest; a pair of two
+  // bodies (contact) or with a row at rest is computed.
+  bool moves_with(const View& w, std::size_t i, std::size_t j) const {
+    if (quiet_rows_[j] != kMoving || w.body[j] != w.body[i]) return false;
+    const double v_tol = kQuietFraction * w.cs[i];
+    for (std::size_t k = 0; k < std::size_t(D); ++k)
+      if (std::abs(w.v[j * D + k] - w.v[i * D + k]) > v_tol) return false;
+    return true;
+  }
+  // Rebuilds r.active and r.moving from r.dormant and the quiet classes; counts r.n_dormant.
+  void list_active_and_moving(Rates& r);
   void prepare_neighbours();
   void make_ghosts(double reach);
   void refresh_ghosts();
@@ -584,6 +609,7 @@ class GeometrySolver final : public SolverCore {
   std::vector<std::uint8_t> quiet_rows_;           // per row (find_dormant)
   std::size_t last_dormant_ = 0;                   // dormant owned particles, last evaluation
   std::vector<std::uint32_t> changed_rows_;        // list_changed_rows()
+  std::vector<std::uint32_t> drifted_rows_;        // leapfrog: active and moving rows of rates_n_
   // Every owned row has passed the health check in its present state (set by a full check;
   // cleared when the caller may have changed particles): later checks need only the rows a
   // step changed.

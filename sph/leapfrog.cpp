@@ -13,6 +13,7 @@
 #include <omp.h>
 #include <algorithm>
 #include <atomic>
+#include <iterator>
 
 #include "sph/geometry_solver.hpp"
 #include "sph/row_loops.hpp"
@@ -23,8 +24,10 @@ namespace sphimpact::sph {
 // term is the last evaluation's (rates_n_.dxdt holds it alone, see keep_xsph_term): the drift
 // comes before this step's sums. Only the rows the last force loop computed: a row dormant
 // there has a = 0 and no XSPH term, so v_h = v_n, and it keeps x_n as the midpoint keeps its
-// dormant rows (its quiet velocity, below 1e-20 of c, frozen). The rows drifted are the ones
-// the next tests of dormancy look at again (rows_written_).
+// dormant rows (its quiet velocity, below 1e-20 of c, frozen). A row dormant in rigid motion
+// (rates_n_.moving) is drifted too, by the same operations with a = 0 and no XSPH term (its
+// rates are zero): x_n + dt v_n, as computing it would give. The rows drifted are the ones the
+// next tests of dormancy look at again (rows_written_).
 template <class G>
 void GeometrySolver<G>::leapfrog_drift(const Particles& start, double dt) {
   StageTimer t(timers_, "integrate");
@@ -34,17 +37,15 @@ void GeometrySolver<G>::leapfrog_drift(const Particles& start, double dt) {
   const double* a0 = rates_n_.dvdt.data();
   const double* xsph0 = setup_.numerics.xsph != 0.0 ? rates_n_.dxdt.data() : nullptr;
   if (rows_written_.size() != n_owned_) rows_written_.assign(n_owned_, 1);
-  const std::vector<std::uint32_t>& rows = rates_n_.active;
-  const std::size_t n_rows = rows.size();
-#pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
-  for (std::size_t n = 0; n < n_rows; ++n) {
-    const std::size_t i = rows[n];
+  const auto drift = [&](std::size_t i) {
     rows_written_[i] = 1;
     for (std::size_t a = i * D; a < (i + 1) * D; ++a) {
       w.v[a] = v0[a] + 0.5 * dt * a0[a];
       w.x[a] = x0[a] + dt * (xsph0 ? w.v[a] + xsph0[a] : w.v[a]);
     }
-  }
+  };
+  for_each_row(rates_n_.active, n_owned_, kMinParallelParticles, drift);
+  for_each_row(rates_n_.moving, n_owned_, kMinParallelParticles, drift);
 }
 
 // sums() gives dx/dt = v + XSPH for the active rows; the leapfrog drifts with its own v_h, so
@@ -85,30 +86,33 @@ void GeometrySolver<G>::wake_for_forces(Rates& r) {
   for (std::size_t j = 0; j < n_rows; ++j) {
     if (j >= n_owned_ || rows_written_[j]) quiet_rows_[j] = quiet_row(w, j);
   }
-  // Dynamic: the written rows cluster in index ranges (find_dormant's scatter).
+  // Dynamic: the written rows cluster in index ranges (find_dormant's scatter). A moving row
+  // wakes the rows at rest it lists.
 #pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
   for (std::size_t j = 0; j < n_owned_; ++j) {
-    if (!rows_written_[j] || quiet_rows_[j]) continue;
+    if (!rows_written_[j] || quiet_rows_[j] == kAtRest) continue;
     for (const std::uint32_t i : nl_.of(j))
-      if (i < n_owned_)
+      if (i < n_owned_ && (quiet_rows_[j] == kStirred || quiet_rows_[i] == kAtRest))
         std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
   }
+  // A dormant row at rest tests itself and its ghost neighbours; a moving one its whole list
+  // (a written neighbour may have changed its velocity and stayed quiet).
 #pragma omp parallel for schedule(static) if (threads)
   for (std::size_t i = 0; i < n_owned_; ++i) {
     if (!r.dormant[i]) continue;
-    bool stirred = !quiet_rows_[i];
     const auto list = nl_.of(i);
-    for (auto j = list.rbegin(); !stirred && j != list.rend() && *j >= n_owned_; ++j)
-      stirred = !quiet_rows_[*j];
+    bool stirred = quiet_rows_[i] == kStirred;
+    if (!stirred && quiet_rows_[i] == kMoving)
+      stirred = !std::all_of(list.begin(), list.end(),
+                             [&](std::uint32_t j) { return moves_with(w, i, j); });
+    else
+      for (auto j = list.rbegin(); !stirred && j != list.rend() && *j >= n_owned_; ++j)
+        stirred = quiet_rows_[*j] != kAtRest;
     if (stirred) r.dormant[i] = 0;
   }
   const std::size_t still = std::size_t(std::count(r.dormant.begin(), r.dormant.end(), 1));
   if (still == r.n_dormant) return;
-  r.active.clear();
-  for (std::size_t i = 0; i < n_owned_; ++i)
-    if (!r.dormant[i]) r.active.push_back(std::uint32_t(i));
-  r.n_dormant = still;
-  last_dormant_ = still;
+  list_active_and_moving(r);
 }
 
 template <class G>
@@ -229,11 +233,19 @@ const Particles& GeometrySolver<G>::kept_start_copy() {
                   from.data.begin() + std::ptrdiff_t(b * nc),
                   to.data.begin() + std::ptrdiff_t(a * nc));
       };
-      if (all)
+      if (all) {
         row_range(lo, hi);
-      else
-        for (std::size_t k = lo; k < hi; ++k)
-          row_range(changed_rows_[k], changed_rows_[k] + 1);
+      } else {
+        // Runs of consecutive changed rows (the active rows cluster) are one copy each: a copy
+        // per row and field was 3% of the glass run's first 2 us with dormant rows.
+        for (std::size_t k = lo; k < hi;) {
+          std::size_t end = k + 1;
+          while (end < hi && changed_rows_[end] == changed_rows_[end - 1] + 1)
+            ++end;
+          row_range(changed_rows_[k], changed_rows_[end - 1] + 1);
+          k = end;
+        }
+      }
       row_range(g_lo, g_hi);
     };
     for (std::size_t k = 0; k < reals.size(); ++k)
@@ -268,9 +280,17 @@ StepReport GeometrySolver<G>::step_leapfrog(double dt_cap) {
     try {
       leapfrog_drift(start, dt);
       leapfrog_evaluation(start, dt);
-      // The rows a step can change: drifted (active in the last force loop) or computed now.
-      // The others are not written: they end bit for bit as they started.
-      list_changed_rows(rates_n_.active);
+      // The rows a step can change: drifted (active in the last force loop, or dormant in
+      // rigid motion) or computed now. The others are not written: they end bit for bit as
+      // they started.
+      const std::vector<std::uint32_t>* drifted = &rates_n_.active;
+      if (!rates_n_.moving.empty()) {
+        drifted_rows_.clear();
+        std::set_union(rates_n_.active.begin(), rates_n_.active.end(), rates_n_.moving.begin(),
+                       rates_n_.moving.end(), std::back_inserter(drifted_rows_));
+        drifted = &drifted_rows_;
+      }
+      list_changed_rows(*drifted);
       leapfrog_kick(start, dt, changed_rows_);
       rejected = checked_end_state(start, dt, report);
     } catch (...) {

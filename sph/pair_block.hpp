@@ -16,7 +16,9 @@
 
 namespace sphimpact::sph {
 
-// Two doubles: one SSE2 register, the x86-64 baseline (the default build takes no -march).
+// Two doubles, one SSE2 register, in every build: four lanes in the build for this machine
+// (SPHIMPACT_NATIVE, AVX2/AVX-512) measured +2% (glass RZ 1e5, session 10), not worth a second
+// lane layout.
 constexpr int kLanes = 2;
 using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
 

@@ -35,23 +35,30 @@ sph::SolverSetup glass_setup(bool dormant, sph::Integrator integrator) {
   return s;
 }
 
-// A copper disc (radius 3 mm, 2 mm thick) touching a glass block (16 x 16 mm) at y = 0; with
-// 1072 particles the threaded loops (kMinParallelParticles) run too.
-sph::Particles impact_particles() {
-  const auto g = sph::Geometry::kAxisymmetric2D;
+sph::Particles copper_rod(double length) {
   const auto lib = material::MaterialLibrary();
-  auto glass = testing::make_block(g, {0, -0.016, 0}, {0.016, 0, 0}, kDx,
-                                   lib.get("glass-seed").reference_density(), 1.3, 0, 0);
-  auto rod = testing::make_block(g, {0, 0, 0}, {0.003, 0.002, 0}, kDx,
+  auto rod = testing::make_block(sph::Geometry::kAxisymmetric2D, {0, 0, 0}, {0.003, length, 0}, kDx,
                                  lib.get("copper").reference_density(), 1.3, 1, 1);
   auto& v = rod.real("velocity");
   for (std::size_t i = 0; i < rod.size(); ++i)
     v[i * 2 + 1] = -kImpact;
-  return testing::concatenate(glass, rod);
+  return rod;
 }
 
-void check_dormant_matches_full(sph::Integrator integrator) {
-  const auto initial = impact_particles();
+// A copper rod (radius 3 mm, 2 mm long by default: a disc) touching a glass block (16 x 16 mm)
+// at y = 0; with 1072 particles the threaded loops (kMinParallelParticles) run too.
+constexpr std::size_t kGlassParticles = 32 * 32;
+sph::Particles impact_particles(double rod_length = 0.002) {
+  const auto g = sph::Geometry::kAxisymmetric2D;
+  const auto lib = material::MaterialLibrary();
+  auto glass = testing::make_block(g, {0, -0.016, 0}, {0.016, 0, 0}, kDx,
+                                   lib.get("glass-seed").reference_density(), 1.3, 0, 0);
+  REQUIRE(glass.size() == kGlassParticles);
+  return testing::concatenate(glass, copper_rod(rod_length));
+}
+
+void check_dormant_matches_full(sph::Integrator integrator, double rod_length = 0.002) {
+  const auto initial = impact_particles(rod_length);
   auto on = sph::make_solver_core(glass_setup(true, integrator), initial, nullptr);
   auto off = sph::make_solver_core(glass_setup(false, integrator), initial, nullptr);
   std::vector<std::size_t> dormant;
@@ -72,6 +79,10 @@ void check_dormant_matches_full(sph::Integrator integrator) {
   CHECK(dormant.front() > n / 2);
   CHECK(dormant.back() < dormant.front());
   CHECK(dormant.back() > 0);
+  // The leapfrog skips the rod's rows in rigid motion too (the rows its wave has not reached):
+  // more rows are dormant than the glass has.
+  if (integrator == sph::Integrator::kLeapfrog && rod_length > 0.004)
+    CHECK(dormant.front() > kGlassParticles);
 
   const auto& a = on->particles();
   const auto& b = off->particles();
@@ -102,4 +113,44 @@ TEST_CASE("dormant particles: the result of computing everything, to round-off",
 TEST_CASE("dormant particles with the leapfrog: the result of computing everything",
           "[dormant][leapfrog]") {
   check_dormant_matches_full(sph::Integrator::kLeapfrog);
+}
+
+// A 10 mm rod: its far rows fly on in rigid motion while the impact's wave climbs it (quiet_row's
+// kMoving class), skipped and drifted by the leapfrog.
+TEST_CASE("dormant particles in rigid motion: an impact with a long rod, as computing everything",
+          "[dormant][leapfrog]") {
+  check_dormant_matches_full(sph::Integrator::kLeapfrog, 0.010);
+}
+
+// A rod in free flight: every row is dormant in rigid motion after the first evaluation, and the
+// run equals the full computation bit for bit (uniform velocity and zero stress give exactly
+// zero rates, and the drift is the same x + dt v), which itself is the exact translation x0 + v t
+// to round-off (1e-12 of the rod's extent over 20 steps, chosen before the run).
+TEST_CASE("dormant particles in rigid motion: a rod in free flight translates as computed",
+          "[dormant][leapfrog]") {
+  const auto initial = copper_rod(0.006);
+  auto on = sph::make_solver_core(glass_setup(true, sph::Integrator::kLeapfrog), initial, nullptr);
+  auto off =
+      sph::make_solver_core(glass_setup(false, sph::Integrator::kLeapfrog), initial, nullptr);
+  for (int k = 0; k < kSteps; ++k) {
+    on->step(1e30);
+    off->step(1e30);
+    REQUIRE(on->dormant_particles() == initial.size());
+  }
+  const auto& x_on = on->particles().real("position");
+  const auto& x_off = off->particles().real("position");
+  const auto& v_on = on->particles().real("velocity");
+  const auto& v_off = off->particles().real("velocity");
+  const auto& x0 = initial.real("position");
+  const double t = off->clock().time;
+  REQUIRE(on->clock().time == t);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < initial.size() * 2; ++i) {
+    REQUIRE(x_on[i] == x_off[i]);
+    REQUIRE(v_on[i] == v_off[i]);
+    const double exact = x0[i] + (i % 2 == 1 ? -kImpact * t : 0.0);
+    worst = std::max(worst, std::abs(x_off[i] - exact));
+  }
+  INFO("largest distance from x0 + v t: " << worst << " m after " << t << " s");
+  CHECK(worst <= 1e-12 * 0.006);
 }
