@@ -52,15 +52,22 @@ CASES = {
 }
 # Ours runs its default kick-drift-kick integrator (one evaluation a step, as PySPH's own
 # integrators for these examples take; docs/solver.md); each case also with the two-evaluation
-# midpoint, the rest as PySPH.
+# midpoint, the rest as PySPH; and with dormant particles off, so that every particle is
+# computed every step as PySPH computes it (with them on, particles at rest or in rigid motion
+# are skipped and still count as particle-steps: the rings approach each other in rigid motion
+# until they meet, so the quick window of the rings is mostly skipped).
 MIDPOINT = {"numerics.integrator": "midpoint"}
+EVERY_PARTICLE = {"numerics.dormant_particles": False}
 OUR_VARIANTS = {
-    "oscillating_plate": {"as PySPH": {}, "as PySPH, midpoint": MIDPOINT,
+    "oscillating_plate": {"as PySPH": {}, "as PySPH, every particle": EVERY_PARTICLE,
+                          "as PySPH, midpoint": MIDPOINT,
                           "kgc + corrected momentum": {
                               "numerics.kernel_gradient_correction": True,
                               "numerics.corrected_momentum": True}},
-    "rings": {"as PySPH": {}, "as PySPH, midpoint": MIDPOINT},
-    "taylor_bar": {"as PySPH": {}, "as PySPH, midpoint": MIDPOINT},
+    "rings": {"as PySPH": {}, "as PySPH, every particle": EVERY_PARTICLE,
+              "as PySPH, midpoint": MIDPOINT},
+    "taylor_bar": {"as PySPH": {}, "as PySPH, every particle": EVERY_PARTICLE,
+                   "as PySPH, midpoint": MIDPOINT},
 }
 PLATE_OUTPUT = 2.5e-3  # s between our outputs: the tip history
 RINGS_OUTPUTS = 10
