@@ -22,7 +22,10 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # mode, once -march enables FMA): the rounding follows the source, so pair terms written
 # antisymmetric stay antisymmetric to the bit.
 add_compile_options(-ffp-contract=off)
-if(SPHIMPACT_NATIVE)
+# The sanitizer and fuzz builds stay portable: they check, they are not timed, and at -O2 GCC
+# 12.2 reports its own AVX-512 intrinsics as used uninitialized (GCC bug 105593, see
+# sph/CMakeLists.txt), which would hide the warning for our code in the build that checks most.
+if(SPHIMPACT_NATIVE AND NOT SPHIMPACT_SANITIZE AND NOT SPHIMPACT_FUZZ)
   # AVX2/AVX-512 encodings and Eigen's wider packets: glass RZ 1e5 particle-steps/s +8%, Taylor
   # 3D +10% (docs/benchmarks.md, session 10). Results differ from the portable build's at
   # round-off (Eigen's wider packets sum in another order: 1e-13 of each field after 150 steps
