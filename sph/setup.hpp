@@ -65,7 +65,7 @@ struct Numerics {
   double neighbour_skin = 0.2;    // skin as a fraction of h; lists reused within skin/2
   double dt_max = 1e30;           // s
   double dt_min = 1e-15;          // s; a vote below this is a dt collapse and stops the run
-  bool dormant_particles = true;  // skip particles no wave has reached (result identical)
+  bool dormant_particles = true;  // skip particles no wave has reached (at rest or moving rigidly)
   // Added by the SPH engineer: evolve h with density, dh/dt = -h/(D rho) drho/dt, so that h
   // stays h_over_dx times the local spacing (gas problems with large density ratios, e.g. Sod).
   bool adaptive_h = false;
