@@ -182,20 +182,34 @@ TEST_CASE("a run killed by SIGKILL leaves readable files and restarts bit for bi
 
   constexpr unsigned kSeed = 20261215;
   constexpr int kKills = 4;
-  // Kill between 15% (the first checkpoint is written) and 90% (before the end) of the run.
+  // Kill once the first checkpoint is written (~15% into the run), then after up to 70% of the
+  // timed run's wall time (before the end). Counted from the checkpoint, not from the start: a
+  // run that starts slowly (another test on the other core) was killed before it had made its
+  // output directory (0.07 s of a 0.32 s run, under ctest -j2).
   std::mt19937 rng(kSeed);
-  std::uniform_real_distribution<double> moment(0.15, 0.9);
+  std::uniform_real_distribution<double> moment(0.0, 0.7);
   int restarted = 0;
   for (int k = 0; k < kKills; ++k) {
     const fs::path out = dir / ("killed" + std::to_string(k));
     const double at = moment(rng) * wall;
     const pid_t pid = spawn(fault_argv(out));
     REQUIRE(pid > 0);
-    std::this_thread::sleep_for(std::chrono::duration<double>(at));
-    ::kill(pid, SIGKILL);
     int status = 0;
-    ::waitpid(pid, &status, 0);
-    INFO("kill " << k << " at " << at << " s of " << wall << " s");
+    bool exited = false;  // reaped while waiting for the checkpoint
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!fs::exists(out / "checkpoint.h5") && std::chrono::steady_clock::now() < give_up) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    if (!exited) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(at));
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+    }
+    INFO("kill " << k << " " << at << " s after the first checkpoint, of a " << wall << " s run");
     if (!WIFSIGNALED(status)) {  // finished before the kill: nothing to test on this one
       WARN("run " << k << " finished before SIGKILL");
       continue;
