@@ -986,31 +986,29 @@ void GeometrySolver<G>::material_update(const Particles& start, const Rates& r, 
     std::visit(
         [&](const auto& law) {
           // With dormant rows (skipped) the rows computed cluster in index ranges (for_rows).
-          for_rows(idx.size(), r.n_dormant == 0, kMaterialChunk, n_owned_ >= kMinParallelParticles,
-                   [&](std::size_t n) {
-                     const std::size_t i = idx[n];
-                     if (r.dormant[i]) return;
-                     material::PointState st;
-                     st.rho = w.rho[i];
-                     st.e = w.e[i];
-                     if (s0) st.s = tensor_from6(s0 + 6 * i);
-                     if (c0) st.c = c0[i];
-                     if (S0) st.S = S0[i];
-                     if (ep0) st.eps_p = ep0[i];
-                     material::StepKinematics kin;
-                     const Mat3 g = r.velocity_gradient(i);
-                     kin.D = 0.5 * (g + g.transpose());
-                     kin.W = 0.5 * (g - g.transpose());
-                     kin.dt = tau;
-                     try {
-                       law.update(st, kin);
-                     } catch (const std::exception& err) {
+          for_member_rows(idx, n_owned_, r.n_dormant == 0, kMaterialChunk,
+                          n_owned_ >= kMinParallelParticles, [&](std::size_t n) {
+                            const std::size_t i = idx[n];
+                            if (r.dormant[i]) return;
+                            material::PointState st;
+                            st.rho = w.rho[i];
+                            st.e = w.e[i];
+                            if (s0) st.s = tensor_from6(s0 + 6 * i);
+                            if (c0) st.c = c0[i];
+                            if (S0) st.S = S0[i];
+                            if (ep0) st.eps_p = ep0[i];
+                            material::StepKinematics kin;
+                            r.strain_rate_and_spin(i, kin.D, kin.W);
+                            kin.dt = tau;
+                            try {
+                              law.update(st, kin);
+                            } catch (const std::exception& err) {
 #pragma omp critical(sph_material_failure)
-                       if (i < failed) failed = i, failure = err.what();
-                       return;
-                     }
-                     w.store(i, st);
-                   });
+                              if (i < failed) failed = i, failure = err.what();
+                              return;
+                            }
+                            w.store(i, st);
+                          });
         },
         setup_.materials[k].law);
     if (failed != std::numeric_limits<std::size_t>::max())

@@ -1,6 +1,9 @@
 // Row loops on the threads, with the schedule their work calls for.
 #pragma once
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -25,6 +28,28 @@ void for_rows(std::size_t n, bool uniform, std::size_t chunk, bool threads, Body
 #pragma omp parallel for schedule(dynamic, chunk) if (threads)
     for (std::size_t i = 0; i < n; ++i)
       body(i);
+  }
+}
+
+// body(k) for every k with rows[k] in [0, n) (rows ascending: the members of one material), each
+// thread taking the members inside its own contiguous slice of [0, n), the slice the static row
+// loops give it, rather than a static share of the members: so a thread writes the rows whose
+// rates it computed (the same cache affinity as for_rows). Dynamic chunks when not uniform.
+template <class Body>
+void for_member_rows(const std::vector<std::size_t>& rows, std::size_t n, bool uniform,
+                     std::size_t chunk, bool threads, Body&& body) {
+  if (!uniform || !threads) return for_rows(rows.size(), uniform, chunk, threads, body);
+#pragma omp parallel
+  {
+    const std::size_t nt = std::size_t(omp_get_num_threads()),
+                      t = std::size_t(omp_get_thread_num());
+    // libgomp's static partition: the first n % nt threads take one row more.
+    const std::size_t q = n / nt, extra = n % nt;
+    const std::size_t lo = t * q + std::min(t, extra), hi = lo + q + (t < extra ? 1 : 0);
+    const auto first = std::lower_bound(rows.begin(), rows.end(), lo);
+    const auto last = std::lower_bound(first, rows.end(), hi);
+    for (auto k = std::size_t(first - rows.begin()); k < std::size_t(last - rows.begin()); ++k)
+      body(k);
   }
 }
 
