@@ -16,6 +16,7 @@ option(SPHIMPACT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(SPHIMPACT_TESTS "Build the test suite" ON)
 option(SPHIMPACT_FUZZ "Build the libFuzzer targets (clang; see tests/fuzz/run.sh)" OFF)
 option(SPHIMPACT_NATIVE "Compile for this machine's instruction set (-march=native)" ON)
+option(SPHIMPACT_LARGE_PAGES "The executable maps large blocks on transparent huge pages" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No contraction of a * b + c into one fused multiply-add (GCC contracts by default, also in ISO
@@ -36,6 +37,11 @@ if(SPHIMPACT_NATIVE AND NOT SPHIMPACT_SANITIZE AND NOT SPHIMPACT_FUZZ)
   if(SPHIMPACT_HAS_MARCH_NATIVE)
     add_compile_options(-march=native)
   endif()
+endif()
+# app/replace_new.cpp: the executable's operator new maps large blocks itself (app/large_pages.hpp).
+# Not under the sanitizers, whose allocator must see every block to check it.
+if(SPHIMPACT_SANITIZE OR SPHIMPACT_FUZZ)
+  set(SPHIMPACT_LARGE_PAGES OFF)
 endif()
 if(SPHIMPACT_WERROR)
   add_compile_options(-Werror)
