@@ -75,6 +75,30 @@ inline Mat3 artificial_stress(const Mat3& sigma, double rho, double epsilon) {
   return eig.eigenvectors() * r.asDiagonal() * eig.eigenvectors().transpose();
 }
 
+// The in-plane (2x2) block of artificial_stress() when the plane is decoupled from the third
+// direction (sigma_02 = sigma_12 = 0, as in every plane or RZ state: the third direction is then
+// principal and adds nothing in the plane). The plane block's eigen-decomposition in closed form,
+// without eigenvectors: both principal stresses tensile, R = -epsilon sigma / rho^2; one, the
+// spectral projector P_1 = (sigma - s_2 I) / (s_1 - s_2) written with t = (s_xx - s_yy) / 2 and
+// rad = hypot(t, s_xy) = (s_1 - s_2) / 2, its cancelling diagonal term as s_xy^2 / (rad + |t|).
+// Eigen's 3x3 solver per tensile row was ~7% of the glass RZ force stage.
+inline Eigen::Matrix2d planar_artificial_stress(const Mat3& sigma, double rho, double epsilon) {
+  const double a = sigma(0, 0), d = sigma(1, 1), b = sigma(0, 1);
+  const double t = 0.5 * (a - d), rad = std::hypot(t, b), mean = 0.5 * (a + d);
+  const double s1 = mean + rad, s2 = mean - rad;  // s1 >= s2
+  const double scale = -epsilon / (rho * rho);
+  if (!(s1 > 0.0)) return Eigen::Matrix2d::Zero();
+  if (s2 > 0.0) return scale * sigma.topLeftCorner<2, 2>();
+  // s1 > 0 >= s2, so rad > 0. Diagonal of P_1: (rad + t) / (2 rad) and (rad - t) / (2 rad).
+  const double big = rad + std::abs(t), small = b * b / big;
+  const double p_xx = (t >= 0.0 ? big : small) / (2.0 * rad);
+  const double p_yy = (t >= 0.0 ? small : big) / (2.0 * rad);
+  const double p_xy = b / (2.0 * rad);
+  Eigen::Matrix2d out;
+  out << p_xx, p_xy, p_xy, p_yy;
+  return (scale * s1) * out;
+}
+
 // The exponent n as a whole number if it is one in [1, kMaxWholeExponent], else 0: the
 // artificial-stress weight f^n is then repeated multiplication (std::pow was a quarter of the
 // run time of the glass scene at n = 4).

@@ -743,6 +743,14 @@ void GeometrySolver<G>::forces(Rates& r) {
              if (w.s) s += tensor_from6(w.s + 6 * j);
              stress_[j] = G::in_plane(s);
              if (art_stress) {
+               // 2D states keep the third direction principal: the closed form of the plane.
+               if constexpr (D == 2)
+                 if (s(0, 2) == 0.0 && s(1, 2) == 0.0) {
+                   planar_art_stress_[j] =
+                       planar_artificial_stress(s, w.rho[j], num.artificial_stress) / ring_w_[j];
+                   tensile_rows_[j] = (planar_art_stress_[j].array() != 0.0).any();
+                   return;
+                 }
                planar_art_stress_[j] =
                    G::in_plane(artificial_stress(s, w.rho[j], num.artificial_stress)) / ring_w_[j];
                tensile_rows_[j] = (planar_art_stress_[j].array() != 0.0).any();
