@@ -25,9 +25,14 @@ inline void clean_deviator(Mat3& s) {
   s = deviatoric_part(0.5 * (s + s.transpose()));
 }
 
+// Jaumann rotation over dt: s += dt (W s - s W), W the spin (antisymmetric).
+inline void jaumann_rotate(Mat3& s, const Mat3& W, double dt) {
+  s += dt * (W * s - s * W);
+}
+
 // Jaumann rotation over dt, then the elastic trial 2 G D' dt (the order of the contract).
 inline void rotate_and_trial(Mat3& s, const StepKinematics& k, double G) {
-  s += k.dt * (k.W * s - s * k.W);
+  jaumann_rotate(s, k.W, k.dt);
   s += (2.0 * G * k.dt) * deviatoric_part(k.D);
   clean_deviator(s);
 }
