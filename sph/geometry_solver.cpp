@@ -442,12 +442,29 @@ void GeometrySolver<G>::list_active_and_moving(Rates& r) {
   r.active.reserve(n_owned_);
   r.n_dormant = 0;
   for (std::size_t i = 0; i < n_owned_; ++i) {
-    if (!r.dormant[i])
+    if (!r.dormant[i]) {
       r.active.push_back(std::uint32_t(i));
-    else if (++r.n_dormant, quiet_rows_[i] == kMoving)
-      r.moving.push_back(std::uint32_t(i));
+      continue;
+    }
+    ++r.n_dormant;
+    if (quiet_rows_[i] == kMoving) r.moving.push_back(std::uint32_t(i));
   }
   last_dormant_ = r.n_dormant;
+}
+
+template <class G>
+void GeometrySolver<G>::wake_listed_neighbours(Rates& r, const std::uint8_t* only) {
+  // Dynamic: the rows that scatter cluster in index ranges (the rod, the contact zone), so
+  // equal halves of the rows are unequal work (static at 1e5: 7 and 58 instructions per
+  // particle and step on the two threads).
+#pragma omp parallel for schedule(dynamic, \
+                                  kDormantScatterChunk) if (n_owned_ >= kMinParallelParticles)
+  for (std::size_t j = 0; j < n_owned_; ++j) {
+    if ((only && !only[j]) || quiet_rows_[j] == kAtRest) continue;
+    for (const std::uint32_t i : nl_.of(j))
+      if (i < n_owned_ && (quiet_rows_[j] == kStirred || quiet_rows_[i] == kAtRest))
+        std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
+  }
 }
 
 template <class G>
@@ -486,20 +503,9 @@ void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) 
   const std::size_t stirred = std::size_t(
       std::count(quiet_rows_.begin(), quiet_rows_.begin() + std::ptrdiff_t(n_owned_), kStirred));
   const bool scatter = stirred < candidates;
-  if (scatter) {
-    // Dynamic: the stirred rows cluster in index ranges (the rod, the contact zone), so equal
-    // halves of the rows are unequal work (static at 1e5: 7 and 58 instructions per particle
-    // and step on the two threads). A moving row wakes the rows at rest it lists.
-#pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
-    for (std::size_t j = 0; j < n_owned_; ++j) {
-      if (quiet_rows_[j] == kAtRest) continue;
-      for (std::uint32_t i : nl_.of(j))
-        if (i < n_owned_ && (quiet_rows_[j] == kStirred || quiet_rows_[i] == kAtRest))
-          std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
-    }
-  }
-  // A candidate at rest reads its ghost neighbours (all with the gather); a moving one its
-  // whole list, which must move with it.
+  if (scatter) wake_listed_neighbours(r, nullptr);
+    // A candidate at rest reads its ghost neighbours (all with the gather); a moving one its
+    // whole list, which must move with it.
 #pragma omp parallel for schedule(static) if (threads)
   for (std::size_t i = 0; i < n_owned_; ++i) {
     if (!r.dormant[i]) continue;
@@ -1461,19 +1467,16 @@ void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
   take("grad_v", r.grad_v, Rates::kGradSize);
   take("balsara", r.balsara, r.with_balsara ? 1 : 0);
   take("dormant", dormant, 1);
-  r.dormant.assign(n_owned_, 0);
   r.quiet.assign(n_owned_, 0);  // not read: every row counts as written after a restore
-  r.active.clear();
-  r.moving.clear();
-  r.n_dormant = 0;
+  r.dormant.resize(n_owned_);
+  // The quiet classes of the restored state, which list_active_and_moving reads.
   const View w = view();
+  quiet_rows_.resize(p_.size());
   for (std::size_t i = 0; i < n_owned_; ++i) {
     r.dormant[i] = dormant[i] != 0.0;
-    if (!r.dormant[i])
-      r.active.push_back(std::uint32_t(i));
-    else if (++r.n_dormant, quiet_row(w, i) == kMoving)  // the leapfrog's drift takes them
-      r.moving.push_back(std::uint32_t(i));
+    quiet_rows_[i] = quiet_row(w, i);
   }
+  list_active_and_moving(r);
   rates_valid_ = true;
   rates_at_start_ = false;
 }

@@ -337,6 +337,12 @@ class GeometrySolver final : public SolverCore {
   }
   // Rebuilds r.active and r.moving from r.dormant and the quiet classes; counts r.n_dormant.
   void list_active_and_moving(Rates& r);
+  // The scatter of the dormancy tests: each owned row j not at rest (of those flagged in
+  // `only`, or of all with nullptr) wakes the listed owned rows that cannot stay dormant
+  // beside it: every one if j is stirred, those at rest if j moves (a moving row beside it
+  // tests its own whole list). The lists of owned pairs are symmetric, so this equals each
+  // row reading its owned neighbours.
+  void wake_listed_neighbours(Rates& r, const std::uint8_t* only);
   void prepare_neighbours();
   void make_ghosts(double reach);
   void refresh_ghosts();

@@ -86,15 +86,7 @@ void GeometrySolver<G>::wake_for_forces(Rates& r) {
   for (std::size_t j = 0; j < n_rows; ++j) {
     if (j >= n_owned_ || rows_written_[j]) quiet_rows_[j] = quiet_row(w, j);
   }
-  // Dynamic: the written rows cluster in index ranges (find_dormant's scatter). A moving row
-  // wakes the rows at rest it lists.
-#pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
-  for (std::size_t j = 0; j < n_owned_; ++j) {
-    if (!rows_written_[j] || quiet_rows_[j] == kAtRest) continue;
-    for (const std::uint32_t i : nl_.of(j))
-      if (i < n_owned_ && (quiet_rows_[j] == kStirred || quiet_rows_[i] == kAtRest))
-        std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
-  }
+  wake_listed_neighbours(r, rows_written_.data());
   // A dormant row at rest tests itself and its ghost neighbours; a moving one its whole list
   // (a written neighbour may have changed its velocity and stayed quiet).
 #pragma omp parallel for schedule(static) if (threads)
