@@ -41,8 +41,11 @@ std::string vm_flags_of(const void* p) {
   return "";
 }
 
-bool kernel_has_transparent_huge_pages() {
-  return std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled").good();
+// Whether the flags can be checked: a kernel with transparent huge pages (without them,
+// madvise refuses and nothing else changes) and a readable /proc/self/smaps.
+bool can_check_advice() {
+  return std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled").good() &&
+         std::ifstream("/proc/self/smaps").good();
 }
 
 }  // namespace
@@ -61,7 +64,7 @@ TEST_CASE("large blocks are aligned, zeroed, writable and released once", "[larg
       p[at] = 0xAB;
       CHECK(p[at] == 0xAB);
     }
-    if (kernel_has_transparent_huge_pages()) {
+    if (can_check_advice()) {
       // Advised: the kernel lists the mapping with the "hg" flag (VM_HUGEPAGE).
       CHECK(vm_flags_of(p).find(" hg") != std::string::npos);
     }
