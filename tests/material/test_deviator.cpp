@@ -11,21 +11,21 @@ using sphimpact::material::Mat3;
 
 namespace {
 
-Mat3 random_symmetric(std::mt19937_64& rng) {
+// Entries uniform in [-1, 1].
+Mat3 random_matrix(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Mat3 a;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       a(i, j) = u(rng);
+  return a;
+}
+Mat3 random_symmetric(std::mt19937_64& rng) {
+  const Mat3 a = random_matrix(rng);
   return 0.5 * (a + a.transpose());
 }
-
 Mat3 random_antisymmetric(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Mat3 a;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      a(i, j) = u(rng);
+  const Mat3 a = random_matrix(rng);
   return 0.5 * (a - a.transpose());
 }
 
