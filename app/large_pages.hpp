@@ -4,8 +4,8 @@
 // freed again as lists are rebuilt and ghosts come and go; with 4 KiB pages every fresh block
 // is faulted in page by page, and the pair loops' scattered reads of neighbour rows miss the
 // TLB. Debian's kernels default to transparent huge pages on request only ("madvise"). Glass
-// RZ at 1e6 particles, 10 steps: the step time 7.39 -> 6.64 s, the neighbour stage 1.22 ->
-// 0.65 s; peak memory +1% (docs/benchmarks.md, "Session 11").
+// RZ at 1e6 particles, 10 steps: the step time 7.24-7.28 -> 6.62-6.72 s, the wall time 9.9-10.2
+// -> 8.1-8.2 s, peak memory -0.4%; Taylor 3D at 1e5 -18% (docs/benchmarks.md, "Session 11").
 //
 // app/replace_new.cpp routes operator new's large requests here (the sphimpact executable
 // only; not the sanitizer builds, whose allocator must see every block).

@@ -457,8 +457,8 @@ void GeometrySolver<G>::wake_listed_neighbours(Rates& r, const std::uint8_t* onl
   // Dynamic: the rows that scatter cluster in index ranges (the rod, the contact zone), so
   // equal halves of the rows are unequal work (static at 1e5: 7 and 58 instructions per
   // particle and step on the two threads).
-#pragma omp parallel for schedule(dynamic, \
-                                  kDormantScatterChunk) if (n_owned_ >= kMinParallelParticles)
+  const bool threads = n_owned_ >= kMinParallelParticles;
+#pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
   for (std::size_t j = 0; j < n_owned_; ++j) {
     if ((only && !only[j]) || quiet_rows_[j] == kAtRest) continue;
     for (const std::uint32_t i : nl_.of(j))
@@ -503,9 +503,11 @@ void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) 
   const std::size_t stirred = std::size_t(
       std::count(quiet_rows_.begin(), quiet_rows_.begin() + std::ptrdiff_t(n_owned_), kStirred));
   const bool scatter = stirred < candidates;
-  if (scatter) wake_listed_neighbours(r, nullptr);
-    // A candidate at rest reads its ghost neighbours (all with the gather); a moving one its
-    // whole list, which must move with it.
+  if (scatter) {
+    wake_listed_neighbours(r, nullptr);
+  }
+  // A candidate at rest reads its ghost neighbours (all with the gather); a moving one its
+  // whole list, which must move with it.
 #pragma omp parallel for schedule(static) if (threads)
   for (std::size_t i = 0; i < n_owned_; ++i) {
     if (!r.dormant[i]) continue;
@@ -737,6 +739,14 @@ void GeometrySolver<G>::forces(Rates& r) {
   const bool art_stress = num.artificial_stress > 0.0 && w.s != nullptr;
   const bool corrected = num.corrected_momentum && num.kernel_gradient_correction;
   const bool quadratic = corrected && quadratic_gradient();
+  // The in-plane block of a row's artificial stress: in 2D the third direction is principal
+  // (the row's stress has no out-of-plane shear), so the plane's closed form; else the 3x3 solve.
+  const auto plane_artificial_stress = [&](const Mat3& s, double rho) -> Mat {
+    if constexpr (D == 2)
+      if (s(0, 2) == 0.0 && s(1, 2) == 0.0)
+        return planar_artificial_stress(s, rho, num.artificial_stress);
+    return G::in_plane(artificial_stress(s, rho, num.artificial_stress));
+  };
   stress_.resize(n_rows);
   planar_art_stress_.resize(art_stress ? n_rows : 0);
   tensile_rows_.resize(art_stress ? n_rows : 0);
@@ -749,16 +759,7 @@ void GeometrySolver<G>::forces(Rates& r) {
              if (w.s) s += tensor_from6(w.s + 6 * j);
              stress_[j] = G::in_plane(s);
              if (art_stress) {
-               // 2D states keep the third direction principal: the closed form of the plane.
-               if constexpr (D == 2)
-                 if (s(0, 2) == 0.0 && s(1, 2) == 0.0) {
-                   planar_art_stress_[j] =
-                       planar_artificial_stress(s, w.rho[j], num.artificial_stress) / ring_w_[j];
-                   tensile_rows_[j] = (planar_art_stress_[j].array() != 0.0).any();
-                   return;
-                 }
-               planar_art_stress_[j] =
-                   G::in_plane(artificial_stress(s, w.rho[j], num.artificial_stress)) / ring_w_[j];
+               planar_art_stress_[j] = plane_artificial_stress(s, w.rho[j]) / ring_w_[j];
                tensile_rows_[j] = (planar_art_stress_[j].array() != 0.0).any();
              }
            });
