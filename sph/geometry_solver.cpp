@@ -509,20 +509,8 @@ void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) 
   // A candidate at rest reads its ghost neighbours (all with the gather); a moving one its
   // whole list, which must move with it.
 #pragma omp parallel for schedule(static) if (threads)
-  for (std::size_t i = 0; i < n_owned_; ++i) {
-    if (!r.dormant[i]) continue;
-    const auto list = nl_.of(i);
-    if (quiet_rows_[i] == kMoving) {
-      r.dormant[i] = std::all_of(list.begin(), list.end(),
-                                 [&](std::uint32_t j) { return moves_with(w, i, j); });
-      continue;
-    }
-    for (auto j = list.rbegin(); j != list.rend() && (!scatter || *j >= n_owned_); ++j)
-      if (quiet_rows_[*j] != kAtRest) {
-        r.dormant[i] = 0;
-        break;
-      }
-  }
+  for (std::size_t i = 0; i < n_owned_; ++i)
+    if (r.dormant[i] && !stays_dormant(w, i, !scatter)) r.dormant[i] = 0;
   list_active_and_moving(r);
 }
 

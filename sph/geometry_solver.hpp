@@ -343,6 +343,20 @@ class GeometrySolver final : public SolverCore {
   // tests its own whole list). The lists of owned pairs are symmetric, so this equals each
   // row reading its owned neighbours.
   void wake_listed_neighbours(Rates& r, const std::uint8_t* only);
+  // The gather of the dormancy tests, for a dormant candidate i: not stirred, and if moving,
+  // every listed row moves with it; if at rest, every listed row is at rest, of the whole
+  // list (whole_list) or of its ghost neighbours only (which sort last), when the scatter has
+  // covered the owned ones.
+  bool stays_dormant(const View& w, std::size_t i, bool whole_list) const {
+    if (quiet_rows_[i] == kStirred) return false;
+    const auto list = nl_.of(i);
+    if (quiet_rows_[i] == kMoving)
+      return std::all_of(list.begin(), list.end(),
+                         [&](std::uint32_t j) { return moves_with(w, i, j); });
+    for (auto j = list.rbegin(); j != list.rend() && (whole_list || *j >= n_owned_); ++j)
+      if (quiet_rows_[*j] != kAtRest) return false;
+    return true;
+  }
   void prepare_neighbours();
   void make_ghosts(double reach);
   void refresh_ghosts();

@@ -90,18 +90,8 @@ void GeometrySolver<G>::wake_for_forces(Rates& r) {
   // A dormant row at rest tests itself and its ghost neighbours; a moving one its whole list
   // (a written neighbour may have changed its velocity and stayed quiet).
 #pragma omp parallel for schedule(static) if (threads)
-  for (std::size_t i = 0; i < n_owned_; ++i) {
-    if (!r.dormant[i]) continue;
-    const auto list = nl_.of(i);
-    bool stirred = quiet_rows_[i] == kStirred;
-    if (!stirred && quiet_rows_[i] == kMoving)
-      stirred = !std::all_of(list.begin(), list.end(),
-                             [&](std::uint32_t j) { return moves_with(w, i, j); });
-    else
-      for (auto j = list.rbegin(); !stirred && j != list.rend() && *j >= n_owned_; ++j)
-        stirred = quiet_rows_[*j] != kAtRest;
-    if (stirred) r.dormant[i] = 0;
-  }
+  for (std::size_t i = 0; i < n_owned_; ++i)
+    if (r.dormant[i] && !stays_dormant(w, i, false)) r.dormant[i] = 0;
   const std::size_t still = std::size_t(std::count(r.dormant.begin(), r.dormant.end(), 1));
   if (still == r.n_dormant) return;
   list_active_and_moving(r);
