@@ -272,6 +272,7 @@ void GeometrySolver<G>::prepare_neighbours() {
   make_ghosts(interaction + skin);
   // Only the rows whose list can have changed are searched again (NeighbourList::update).
   nl_.update(p_.real("position"), p_.size(), n_owned_, interaction + skin, ghost_source_);
+  may_wake_.clear();  // the scatter's flags are of the old lists
 }
 
 // Ghosts of every particle (owned or ghost already made, so corners get ghosts of ghosts)
@@ -436,6 +437,21 @@ std::uint8_t GeometrySolver<G>::quiet_row(const View& w, std::size_t j) const {
 }
 
 template <class G>
+void GeometrySolver<G>::set_quiet_class(std::size_t j, std::uint8_t c) {
+  const std::uint8_t was = quiet_rows_[j];
+  quiet_rows_[j] = c;
+  if (c == was || j >= n_owned_ || may_wake_.size() != n_owned_) return;
+  // Relaxed atomic stores of 1: other threads mark the same flags.
+  const auto mark = [&](std::size_t i) {
+    std::atomic_ref<std::uint8_t>(may_wake_[i]).store(1, std::memory_order_relaxed);
+  };
+  mark(j);
+  if (was != kStirred && c != kAtRest) return;  // away from rest: no neighbour gains a wake
+  for (const std::uint32_t i : nl_.of(j))
+    if (i < n_owned_) mark(i);
+}
+
+template <class G>
 void GeometrySolver<G>::list_active_and_moving(Rates& r) {
   r.active.clear();
   r.moving.clear();
@@ -457,13 +473,24 @@ void GeometrySolver<G>::wake_listed_neighbours(Rates& r, const std::uint8_t* onl
   // Dynamic: the rows that scatter cluster in index ranges (the rod, the contact zone), so
   // equal halves of the rows are unequal work (static at 1e5: 7 and 58 instructions per
   // particle and step on the two threads).
+  // A stirred row wakes the listed rows not stirred (the candidates among them), a moving row
+  // those at rest. A row whose scan finds none is skipped until set_quiet_class marks it again
+  // (most stirred rows lie inside the stirred zone, most moving ones inside the projectile).
+  if (may_wake_.size() != n_owned_) may_wake_.assign(n_owned_, 1);
   const bool threads = n_owned_ >= kMinParallelParticles;
 #pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)
   for (std::size_t j = 0; j < n_owned_; ++j) {
-    if ((only && !only[j]) || quiet_rows_[j] == kAtRest) continue;
-    for (const std::uint32_t i : nl_.of(j))
-      if (i < n_owned_ && (quiet_rows_[j] == kStirred || quiet_rows_[i] == kAtRest))
-        std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
+    if ((only && !only[j]) || quiet_rows_[j] == kAtRest || !may_wake_[j]) continue;
+    const bool stirred = quiet_rows_[j] == kStirred;
+    bool woke = false;
+    for (const std::uint32_t i : nl_.of(j)) {
+      if (i >= n_owned_) continue;
+      const std::uint8_t c = quiet_rows_[i];
+      if (c != kAtRest && !(stirred && c == kMoving)) continue;
+      std::atomic_ref<std::uint8_t>(r.dormant[i]).store(0, std::memory_order_relaxed);
+      woke = true;
+    }
+    may_wake_[j] = woke;
   }
 }
 
@@ -484,7 +511,7 @@ void GeometrySolver<G>::find_dormant(Rates& r, const std::uint8_t* start_quiet) 
 #pragma omp parallel for schedule(dynamic, kRowChunk) if (n_rows >= kMinParallelParticles)
   for (std::size_t j = 0; j < n_rows; ++j) {
     if (j < n_owned_ && !rows_written_[j]) continue;  // the state, so the flag, is unchanged
-    quiet_rows_[j] = quiet_row(w, j);
+    set_quiet_class(j, quiet_row(w, j));
   }
   // A candidate (quiet now and at the start) is dormant if no listed row is stirred. Either
   // each candidate reads its whole list (gather), or, as the lists of owned pairs are
@@ -1461,6 +1488,7 @@ void GeometrySolver<G>::restore_carried(const Solver::Carried& carried) {
   // The quiet classes of the restored state, which list_active_and_moving reads.
   const View w = view();
   quiet_rows_.resize(p_.size());
+  may_wake_.clear();
   for (std::size_t i = 0; i < n_owned_; ++i) {
     r.dormant[i] = dormant[i] != 0.0;
     quiet_rows_[i] = quiet_row(w, i);

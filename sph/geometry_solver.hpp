@@ -321,6 +321,10 @@ class GeometrySolver final : public SolverCore {
   void find_dormant(Rates& r, const std::uint8_t* start_quiet);
   // Row j's quiet class: kStirred, kAtRest or kMoving.
   std::uint8_t quiet_row(const View& w, std::size_t j) const;
+  // Stores row j's quiet class c (from quiet_row) and marks the rows a change lets the scatter
+  // wake through: j itself, and j's listed neighbours when j came nearer rest (stirred to quiet,
+  // or moving to at rest), as then they can wake j. Lists must be current.
+  void set_quiet_class(std::size_t j, std::uint8_t c);
   // Rigid motion (leapfrog only: its drift and kick give a dormant row x + dt v and the same v,
   // as computing it would; the midpoint schemes advance x from dx/dt, which sums() writes).
   bool moving_dormancy() const { return leapfrog(); }
@@ -632,9 +636,12 @@ class GeometrySolver final : public SolverCore {
   std::vector<double> volume_, inv_eta_, ring_w_;  // per row: m / eta, 1 / eta, ring weight
   std::vector<double> balsara_rows_;               // per row; ghosts take their source's
   std::vector<std::uint8_t> quiet_rows_;           // per row (find_dormant)
-  std::size_t last_dormant_ = 0;                   // dormant owned particles, last evaluation
-  std::vector<std::uint32_t> changed_rows_;        // list_changed_rows()
-  std::vector<std::uint32_t> drifted_rows_;        // leapfrog: active and moving rows of rates_n_
+  // Per owned row, for the dormancy scatter: 0 when the row's last scan found no listed row it
+  // could wake and nothing since can have changed that (set_quiet_class); empty: scan all.
+  std::vector<std::uint8_t> may_wake_;
+  std::size_t last_dormant_ = 0;             // dormant owned particles, last evaluation
+  std::vector<std::uint32_t> changed_rows_;  // list_changed_rows()
+  std::vector<std::uint32_t> drifted_rows_;  // leapfrog: active and moving rows of rates_n_
   // Every owned row has passed the health check in its present state (set by a full check;
   // cleared when the caller may have changed particles): later checks need only the rows a
   // step changed.
@@ -772,6 +779,7 @@ class GeometrySolver final : public SolverCore {
       p_.integer(f.desc.name) = f.data;
     rows_written_.clear();
     nl_.invalidate();
+    may_wake_.clear();
     ghost_source_.clear();
     ghost_plane_.clear();
     p_.resize(n_owned_);

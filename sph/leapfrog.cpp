@@ -84,7 +84,7 @@ void GeometrySolver<G>::wake_for_forces(Rates& r) {
   const bool threads = n_owned_ >= kMinParallelParticles;
 #pragma omp parallel for schedule(static) if (n_rows >= kMinParallelParticles)
   for (std::size_t j = 0; j < n_rows; ++j) {
-    if (j >= n_owned_ || rows_written_[j]) quiet_rows_[j] = quiet_row(w, j);
+    if (j >= n_owned_ || rows_written_[j]) set_quiet_class(j, quiet_row(w, j));
   }
   wake_listed_neighbours(r, rows_written_.data());
   // A dormant row at rest tests itself and its ghost neighbours; a moving one its whole list
