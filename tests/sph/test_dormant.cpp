@@ -57,6 +57,26 @@ sph::Particles impact_particles(double rod_length = 0.002) {
   return testing::concatenate(glass, copper_rod(rod_length));
 }
 
+// Every field of the dormant run `on` within kRelativeTolerance of its largest magnitude in the
+// full run `off`.
+void check_fields_match(const sph::SolverCore& on, const sph::SolverCore& off) {
+  const auto& a = on.particles();
+  const auto& b = off.particles();
+  REQUIRE(a.owned() == b.owned());
+  for (const auto& f : b.real_fields()) {
+    const auto& x = a.real(f.desc.name);
+    const std::size_t m = b.owned() * f.components();
+    double largest = 0.0, diff = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {
+      largest = std::max(largest, std::abs(f.data[i]));
+      diff = std::max(diff, std::abs(f.data[i] - x[i]));
+    }
+    INFO("field " << f.desc.name << ": largest difference " << diff << " of " << largest);
+    CHECK(diff <= kRelativeTolerance * largest);
+  }
+  CHECK(std::abs(on.clock().time - off.clock().time) <= kRelativeTolerance * off.clock().time);
+}
+
 void check_dormant_matches_full(sph::Integrator integrator, double rod_length = 0.002) {
   const auto initial = impact_particles(rod_length);
   auto on = sph::make_solver_core(glass_setup(true, integrator), initial, nullptr);
@@ -84,21 +104,7 @@ void check_dormant_matches_full(sph::Integrator integrator, double rod_length = 
   if (integrator == sph::Integrator::kLeapfrog && rod_length > 0.004)
     CHECK(dormant.front() > kGlassParticles);
 
-  const auto& a = on->particles();
-  const auto& b = off->particles();
-  REQUIRE(a.owned() == b.owned());
-  for (const auto& f : b.real_fields()) {
-    const auto& x = a.real(f.desc.name);
-    const std::size_t m = b.owned() * f.components();
-    double largest = 0.0, diff = 0.0;
-    for (std::size_t i = 0; i < m; ++i) {
-      largest = std::max(largest, std::abs(f.data[i]));
-      diff = std::max(diff, std::abs(f.data[i] - x[i]));
-    }
-    INFO("field " << f.desc.name << ": largest difference " << diff << " of " << largest);
-    CHECK(diff <= kRelativeTolerance * largest);
-  }
-  CHECK(std::abs(on->clock().time - off->clock().time) <= kRelativeTolerance * off->clock().time);
+  check_fields_match(*on, *off);
 }
 
 }  // namespace
@@ -153,4 +159,51 @@ TEST_CASE("dormant particles in rigid motion: a rod in free flight translates as
   }
   INFO("largest distance from x0 + v t: " << worst << " m after " << t << " s");
   CHECK(worst <= 1e-12 * 0.006);
+}
+
+// The scatter skips a stirred row whose last scan found only stirred neighbours (most rows inside
+// the wave) until a neighbour comes nearer rest. Here the caller puts one glass row deep inside
+// the stirred zone back to exact rest: its neighbours, all stirred and skipped by then, must wake
+// it, or it keeps zero rates where the full run accelerates it (by ~0.1 m/s in a step, 1e8
+// times the tolerance on the velocity).
+TEST_CASE("dormant particles: a row put back to rest inside the wave is woken by its neighbours",
+          "[dormant][leapfrog]") {
+  const auto integrator = GENERATE(sph::Integrator::kLeapfrog, sph::Integrator::kMidpoint);
+  const auto initial = impact_particles();
+  auto on = sph::make_solver_core(glass_setup(true, integrator), initial, nullptr);
+  auto off = sph::make_solver_core(glass_setup(false, integrator), initial, nullptr);
+  // After 5 steps the stirred rows are still fewer than the candidates, so the tests take the
+  // scatter (find_dormant), which the flags speed up; later the gather would cover the row.
+  constexpr int kStirringSteps = 5;
+  for (int k = 0; k < kStirringSteps; ++k) {
+    on->step(1e30);
+    off->step(1e30);
+  }
+  // The glass row nearest (r, y) = (3, -1) mm, below the rod's edge: inside the stirred zone and
+  // beyond the reach of the axis ghosts, which the at-rest candidates read themselves.
+  const auto& x = initial.real("position");
+  std::size_t quiet = 0;
+  const auto distance2 = [&](std::size_t i) {
+    return std::pow(x[2 * i] - 0.003, 2) + std::pow(x[2 * i + 1] + 0.001, 2);
+  };
+  for (std::size_t i = 1; i < kGlassParticles; ++i)
+    if (distance2(i) < distance2(quiet)) quiet = i;
+  for (auto* core : {on.get(), off.get()}) {
+    auto& p = core->mutable_particles();
+    for (const char* name : {"velocity", "p", "s", "damage_rate"}) {
+      if (!p.has(name)) continue;
+      auto& field = p.real(name);
+      const std::size_t nc = field.size() / p.size();
+      std::fill_n(field.begin() + std::ptrdiff_t(quiet * nc), nc, 0.0);
+    }
+  }
+  const std::size_t dormant_before = on->dormant_particles();
+  for (int k = 0; k < 2; ++k) {
+    on->step(1e30);
+    off->step(1e30);
+  }
+  INFO("row " << quiet << " put to rest; dormant before " << dormant_before << ", after "
+              << on->dormant_particles());
+  CHECK(off->particles().real("velocity")[2 * quiet + 1] != 0.0);
+  check_fields_match(*on, *off);
 }
