@@ -273,6 +273,15 @@ void GeometrySolver<G>::prepare_neighbours() {
   // Only the rows whose list can have changed are searched again (NeighbourList::update).
   nl_.update(p_.real("position"), p_.size(), n_owned_, interaction + skin, ghost_source_);
   may_wake_.clear();  // the scatter's flags are of the old lists
+  const bool threads = n_owned_ >= kMinParallelParticles;
+  const Extremum most = largest(n_owned_, 0.0, threads, [&](std::size_t i) {
+    return double(nl_.count(i));  // exact: counts are far below 2^53
+  });
+  std::size_t empty = 0;
+#pragma omp parallel for schedule(static) reduction(+ : empty) if (threads)
+  for (std::size_t i = 0; i < n_owned_; ++i)
+    empty += nl_.count(i) == 0;
+  list_counts_ = {std::size_t(most.value), most.at, empty};
 }
 
 // Ghosts of every particle (owned or ghost already made, so corners get ghosts of ghosts)
@@ -591,11 +600,8 @@ void GeometrySolver<G>::sums(Rates& r) {
         r.balsara[i] = viscosity_factor(num.balsara, num.viscosity_compression_switch, 0.0, 0.0,
                                         w.cs[i], w.h[i]);
   }
-  const Extremum most = largest(n_owned_, 0.0, threads, [&](std::size_t i) {
-    return double(nl_.count(i));  // exact: counts are far below 2^53
-  });
-  r.max_neighbours = std::size_t(most.value);
-  r.max_neighbours_at = most.at;
+  r.max_neighbours = list_counts_.most;
+  r.max_neighbours_at = list_counts_.most_at;
   // Ghost rows: the mirror image R C R of the source's correction (creation order, so a ghost
   // of a ghost reads a finished row).
   for (std::size_t g = 0; g + n_owned_ < n_rows && g < ghost_source_.size(); ++g) {
@@ -1314,9 +1320,11 @@ RunError GeometrySolver<G>::collapse_error(double dt, const StepReport& report) 
 
 template <class G>
 double GeometrySolver<G>::summed_boundary_power(const Rates& r) const {
+  // Over the active rows, in the order of all rows: a dormant row's power is +0, which leaves
+  // any sum as it is (a sum begun at +0 is never -0), so the same bits.
   double power = 0.0;
-  for (double bp : r.boundary_power)
-    power += bp;
+  for (const std::uint32_t i : r.active)
+    power += r.boundary_power[i];
   return power;
 }
 
@@ -1328,12 +1336,7 @@ void GeometrySolver<G>::finish_step(StepReport& report, double dt, double bounda
     refresh_ghosts();  // the ghost rows shown to the caller match the new state
   }
   // Isolated particles (fragments that flew off) are not an error: counted for the log.
-  std::size_t isolated = 0;
-#pragma omp parallel for schedule(static) reduction(+ : isolated) if (n_owned_ >= \
-                                                                      kMinParallelParticles)
-  for (std::size_t i = 0; i < n_owned_; ++i)
-    isolated += nl_.count(i) == 0;
-  report.isolated = isolated;
+  report.isolated = list_counts_.empty;
   clock_.boundary_work += dt * boundary_power;
   clock_.time += dt;
   clock_.steps += 1;

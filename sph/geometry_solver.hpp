@@ -565,6 +565,11 @@ class GeometrySolver final : public SolverCore {
   Particles p_;
   Kernel kernel_;
   NeighbourList<D> nl_;
+  // Of the owned rows' lists, counted when they change (prepare_neighbours) rather than at
+  // every evaluation and step: the longest (first such row) and the empty ones.
+  struct ListCounts {
+    std::size_t most = 0, most_at = 0, empty = 0;
+  } list_counts_;
   std::vector<Plane<D>> planes_;
   std::vector<std::uint32_t> ghost_source_;
   std::vector<int> ghost_plane_;
