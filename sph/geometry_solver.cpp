@@ -579,7 +579,10 @@ void GeometrySolver<G>::sums(Rates& r) {
   const auto& num = setup_.numerics;
   const std::size_t n_rows = p_.size();
   update_row_weights();
-  correction_.assign(n_rows, Mat::Identity());
+  // Only the corrected force loop reads the correction of a pair's rows: otherwise it is not
+  // kept (its fill and the ghosts' R C R were 2% of the glass run's first microseconds).
+  const bool correction = corrected_forces();
+  correction_.assign(correction ? n_rows : 0, Mat::Identity());
   const bool quadratic = quadratic_gradient();
   quadratic_.assign(quadratic ? n_rows : 0, QuadraticRow{});
   // Hourglass control: A = grad_x X of the reference map, by the same corrected operator as the
@@ -604,10 +607,11 @@ void GeometrySolver<G>::sums(Rates& r) {
   r.max_neighbours_at = list_counts_.most_at;
   // Ghost rows: the mirror image R C R of the source's correction (creation order, so a ghost
   // of a ghost reads a finished row).
-  for (std::size_t g = 0; g + n_owned_ < n_rows && g < ghost_source_.size(); ++g) {
+  const bool mirrored = correction || reference || quadratic;
+  for (std::size_t g = 0; mirrored && g + n_owned_ < n_rows && g < ghost_source_.size(); ++g) {
     const Vec& n = planes_[std::size_t(ghost_plane_[g])].normal;
     const Mat R = Mat::Identity() - 2.0 * n * n.transpose();
-    correction_[n_owned_ + g] = R * correction_[ghost_source_[g]] * R;
+    if (correction) correction_[n_owned_ + g] = R * correction_[ghost_source_[g]] * R;
     if (reference)
       reference_gradient_[n_owned_ + g] = R * reference_gradient_[ghost_source_[g]] * R;
     if (quadratic) {
@@ -630,6 +634,7 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
   const bool quadratic = quadratic_gradient();
   const bool xsph_on = num.xsph != 0.0;
   const bool reference = w.X != nullptr && num.hourglass_stiffness > 0.0;
+  const bool correction = corrected_forces();
   const std::size_t n_active = r.active.size();
 #pragma omp parallel for schedule(static) if (n_active >= kMinParallelParticles)
   for (std::size_t k = 0; k < n_active; ++k) {
@@ -719,7 +724,7 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
       if (invertible && std::abs(det) > kMinCorrectionDeterminant) {
         Lc = L * Minv;
         if (reference) reference_gradient_[i] = LX * Minv;
-        correction_[i] = Minv.transpose();
+        if (correction) correction_[i] = Minv.transpose();
       }
     }
     if (quadratic) {
@@ -758,7 +763,7 @@ void GeometrySolver<G>::forces(Rates& r) {
   const auto& num = setup_.numerics;
   const std::size_t n_rows = p_.size();
   const bool art_stress = num.artificial_stress > 0.0 && w.s != nullptr;
-  const bool corrected = num.corrected_momentum && num.kernel_gradient_correction;
+  const bool corrected = corrected_forces();
   const bool quadratic = corrected && quadratic_gradient();
   // The in-plane block of a row's artificial stress: in 2D the third direction is principal
   // (the row's stress has no out-of-plane shear), so the plane's closed form; else the 3x3 solve.

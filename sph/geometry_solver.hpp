@@ -528,6 +528,10 @@ class GeometrySolver final : public SolverCore {
     return setup_.numerics.kernel_gradient_correction &&
            setup_.numerics.gradient_order == GradientOrder::kQuadratic;
   }
+  // The force loop weighs pairs with the rows' corrected kernel gradients.
+  bool corrected_forces() const {
+    return setup_.numerics.corrected_momentum && setup_.numerics.kernel_gradient_correction;
+  }
 
   void sums(Rates& r);
   template <class K>
@@ -634,7 +638,9 @@ class GeometrySolver final : public SolverCore {
   std::vector<Mat> stress_;  // in-plane block of sigma; the pair weighs it (G::pair_stress)
   std::vector<Mat> planar_art_stress_;
   std::vector<std::uint8_t> tensile_rows_;  // per row: planar_art_stress_ is not zero
-  std::vector<Mat> correction_;  // C = M^-T of the kernel-gradient correction (I if not used)
+  // C = M^-T of the kernel-gradient correction (I where not used); empty unless the force loop
+  // reads it (corrected_forces).
+  std::vector<Mat> correction_;
   std::vector<Mat> reference_gradient_;  // corrected grad_x X per row (stiffness hourglass)
   std::vector<QuadraticRow> quadratic_;  // per row, with Numerics::gradient_order quadratic
   std::vector<double> eta_;
