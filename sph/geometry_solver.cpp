@@ -310,6 +310,7 @@ void GeometrySolver<G>::make_ghosts(double reach) {
 // Copies every field from each ghost's source, then mirrors position, velocity and deviator.
 template <class G>
 void GeometrySolver<G>::refresh_ghosts() {
+  ghosts_behind_ = false;
   const std::size_t ng = std::min(ghost_source_.size(), p_.size() - n_owned_);
   ghost_active_.assign(ng, 1);
   if (ng == 0) return;
@@ -1336,10 +1337,7 @@ double GeometrySolver<G>::summed_boundary_power(const Rates& r) const {
 template <class G>
 void GeometrySolver<G>::finish_step(StepReport& report, double dt, double boundary_power) {
   report.limiting.value = dt;
-  {
-    StageTimer t(timers_, "neighbours");
-    refresh_ghosts();  // the ghost rows shown to the caller match the new state
-  }
+  ghosts_behind_ = true;  // refreshed when next read (the ghosts_behind_ comment)
   // Isolated particles (fragments that flew off) are not an error: counted for the log.
   report.isolated = list_counts_.empty;
   clock_.boundary_work += dt * boundary_power;

@@ -170,8 +170,12 @@ class GeometrySolver final : public SolverCore {
   StepReport step(double dt_cap) override;
   DtVote next_dt() const override;
   std::size_t dormant_particles() const override { return last_dormant_; }
-  const Particles& particles() const override { return p_; }
+  const Particles& particles() const override {
+    if (ghosts_behind_) const_cast<GeometrySolver*>(this)->refresh_ghosts();  // a cache
+    return p_;
+  }
   Particles& mutable_particles() override {
+    if (ghosts_behind_) refresh_ghosts();
     rates_valid_ = false;
     start_current_ = false;
     extrema_kept_ = false;
@@ -578,6 +582,11 @@ class GeometrySolver final : public SolverCore {
   std::vector<std::uint32_t> ghost_source_;
   std::vector<int> ghost_plane_;
   std::vector<char> ghost_active_;  // per ghost row: 0 = wall ghost of a particle not in contact
+  // The ghost rows lag the owned rows: a step's last writes (the corrector, the final kick) are
+  // mirrored by the next evaluation's refresh, or when a caller reads the particles. Nothing in
+  // between reads a ghost row (the votes, the start copy's use and the health check take owned
+  // rows), and a refresh per step was 1% of the glass run's first microseconds.
+  bool ghosts_behind_ = false;
   std::vector<std::vector<std::size_t>> members_;  // owned particles of each material
   Solver::Clock clock_;
   std::map<std::string, double> timers_;
