@@ -480,12 +480,12 @@ void GeometrySolver<G>::list_active_and_moving(Rates& r) {
 
 template <class G>
 void GeometrySolver<G>::wake_listed_neighbours(Rates& r, const std::uint8_t* only) {
-  // Dynamic: the rows that scatter cluster in index ranges (the rod, the contact zone), so
-  // equal halves of the rows are unequal work (static at 1e5: 7 and 58 instructions per
-  // particle and step on the two threads).
   // A stirred row wakes the listed rows not stirred (the candidates among them), a moving row
   // those at rest. A row whose scan finds none is skipped until set_quiet_class marks it again
   // (most stirred rows lie inside the stirred zone, most moving ones inside the projectile).
+  // Dynamic: the rows that scatter cluster in index ranges (the rod, the contact zone), so
+  // equal halves of the rows are unequal work (static at 1e5: 7 and 58 instructions per
+  // particle and step on the two threads).
   if (may_wake_.size() != n_owned_) may_wake_.assign(n_owned_, 1);
   const bool threads = n_owned_ >= kMinParallelParticles;
 #pragma omp parallel for schedule(dynamic, kDormantScatterChunk) if (threads)

@@ -585,7 +585,7 @@ class GeometrySolver final : public SolverCore {
   // The ghost rows lag the owned rows: a step's last writes (the corrector, the final kick) are
   // mirrored by the next evaluation's refresh, or when a caller reads the particles. Nothing in
   // between reads a ghost row (the votes, the start copy's use and the health check take owned
-  // rows), and a refresh per step was 1% of the glass run's first microseconds.
+  // rows), and a refresh per step was 0.5% of the glass run's first microseconds.
   bool ghosts_behind_ = false;
   std::vector<std::vector<std::size_t>> members_;  // owned particles of each material
   Solver::Clock clock_;
