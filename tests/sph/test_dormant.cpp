@@ -164,8 +164,8 @@ TEST_CASE("dormant particles in rigid motion: a rod in free flight translates as
 // The scatter skips a stirred row whose last scan found only stirred neighbours (most rows inside
 // the wave) until a neighbour comes nearer rest. Here the caller puts one glass row deep inside
 // the stirred zone back to exact rest: its neighbours, all stirred and skipped by then, must wake
-// it, or it keeps zero rates where the full run accelerates it (by ~0.1 m/s in a step, 1e8
-// times the tolerance on the velocity).
+// it, or it keeps zero rates where the full run accelerates it (to -44 m/s in the two steps,
+// 1e11 times the tolerance on the velocity).
 TEST_CASE("dormant particles: a row put back to rest inside the wave is woken by its neighbours",
           "[dormant][leapfrog]") {
   const auto integrator = GENERATE(sph::Integrator::kLeapfrog, sph::Integrator::kMidpoint);
