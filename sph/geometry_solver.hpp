@@ -347,9 +347,10 @@ class GeometrySolver final : public SolverCore {
   void list_active_and_moving(Rates& r);
   // The scatter of the dormancy tests: each owned row j not at rest (of those flagged in
   // `only`, or of all with nullptr) wakes the listed owned rows that cannot stay dormant
-  // beside it: every one if j is stirred, those at rest if j moves (a moving row beside it
-  // tests its own whole list). The lists of owned pairs are symmetric, so this equals each
-  // row reading its owned neighbours.
+  // beside it: every one not stirred if j is stirred, those at rest if j moves (a moving row
+  // beside it tests its own whole list). Rows whose last scan woke none are skipped while
+  // may_wake_ says nothing has changed. The lists of owned pairs are symmetric, so this equals
+  // each row reading its owned neighbours.
   void wake_listed_neighbours(Rates& r, const std::uint8_t* only);
   // The gather of the dormancy tests, for a dormant candidate i: not stirred, and if moving,
   // every listed row moves with it; if at rest, every listed row is at rest, of the whole
