@@ -268,20 +268,23 @@ double TwoPhase::damage_driver(const Mat3& s, double p) const {
 
 double TwoPhase::damage_coefficient(const FrozenMechanics& f, double c) const {
   const TwoPhaseModuli m = moduli(c);
+  return damage_coefficient_(m, pressure_(m, f.rho, f.x, f.S), nullptr, f, c);
+}
+
+double TwoPhase::damage_coefficient_(const TwoPhaseModuli& m, double p, const double* q,
+                                     const FrozenMechanics& f, double c) const {
   const double scale = 2.0 * m.G * par_.rho0;  // s = scale * e_ij
   double sigma = 0.0;
   if (par_.A_S > 0.0 && scale * f.spread_e > par_.sigma_p) {
     sigma += par_.A_S * std::sqrt(1.5 * f.Je) * scale;
   }
-  const double x = std::log(f.rho / par_.rho0);
-  const double p = pressure_(m, f.rho, x, f.S);
   if (p > 0.0) sigma += par_.A_P * p;
   if (!(sigma >= par_.sigma_crit) || sigma <= 0.0) return 0.0;  // frozen below sigma_crit
-  const double q = structural_stress_(moduli_derivative(m), x, f.Je, f.S);
-  if (q >= 0.0) return 0.0;  // damage is irreversible: no healing (docs/model.md)
+  const double de_dc = q ? *q : structural_stress_(moduli_derivative(m), f.x, f.Je, f.S);
+  if (de_dc >= 0.0) return 0.0;  // damage is irreversible: no healing (docs/model.md)
   const double psi0 =
       (1.0 - c) * std::pow(sigma / par_.sigma_star, par_.n) + c * (sigma / par_.sigma_0);
-  return par_.A_c0 * (-q) * psi0;
+  return par_.A_c0 * (-de_dc) * psi0;
 }
 
 double TwoPhase::damage_rate(const FrozenMechanics& f, double c) const {
@@ -385,11 +388,14 @@ void TwoPhase::update(PointState& st, const StepKinematics& k) const {
   const double e_scale = 1.0 / (2.0 * m0.G * par_.rho0);  // e_ij = e_scale * s_ij
   const double Je = st.s.squaredNorm() * e_scale * e_scale;
   double c1 = c0;
+  // S at c0, where the EOS has it (entropy_() below says why not, as finish() would).
   double S0 = 0.0;
+  const bool has_root = entropy_root_(m0, x, st.e, Je, S0);
+  const bool S0_known = has_root && std::isfinite(st.e);
   // Expanded beyond the cold curve: no kinetics, finish() fails the point in tension (D20).
-  const bool beyond_tension = x < 0.0 && !entropy_root_(m0, x, st.e, Je, S0);
+  const bool beyond_tension = x < 0.0 && !has_root;
   if (par_.A_c0 > 0.0 && c0 < 1.0 && k.dt > 0.0 && !beyond_tension) {
-    FrozenMechanics f{st.rho, Je, 0.0, entropy_(m0, st.rho, x, st.e, Je, c0)};
+    FrozenMechanics f{st.rho, x, Je, 0.0, S0_known ? S0 : entropy_(m0, st.rho, x, st.e, Je, c0)};
     // G(c) lies between G(c0) and G(1) for the c this step can reach.
     const double g_a = 2.0 * m0.G * par_.rho0, g_b = 2.0 * par_.crushed.G * par_.rho0;
     f.spread_e = spread_for_switch(st.s, e_scale, Je, std::min(g_a, g_b), std::max(g_a, g_b));
@@ -397,7 +403,7 @@ void TwoPhase::update(PointState& st, const StepKinematics& k) const {
   }
   if (c1 != c0) st.s *= moduli(c1).G / m0.G;  // e_ij is the state: s follows G(c)
   st.c = c1;
-  finish(st, Je, x);
+  finish(st, Je, x, c1 == c0 && S0_known ? &S0 : nullptr);
 }
 
 bool TwoPhase::entropy_root_(const TwoPhaseModuli& m, double x, double e, double Je,
@@ -437,7 +443,7 @@ double TwoPhase::cavitated_log_density_(const TwoPhaseModuli& m, double x, doubl
 // the seed's YST, or an expansion beyond the EOS's reach at the point's energy, sets c = 1. A fully
 // crushed point (c = 1) carries no tension: in tension its deviator is released (its elastic energy
 // becomes heat, e fixed) and the matrix cavitates at p = 0 (see cavitated_log_density_).
-void TwoPhase::finish(PointState& st, double Je, double x) const {
+void TwoPhase::finish(PointState& st, double Je, double x, const double* S_known) const {
   TwoPhaseModuli m = moduli(st.c);
   bool cavitated = false;
   if (st.c >= 1.0) {
@@ -446,9 +452,12 @@ void TwoPhase::finish(PointState& st, double Je, double x) const {
     // Expanded below the cold curve (x < 0, no entropy root): the point has been stretched
     // beyond any tension the EOS can hold at its energy -- it fails in tension like a point past
     // YST (D20). Compressed below the cold curve is not a state at all and still throws.
-    const bool beyond_tension = x < 0.0 && !entropy_root_(m, x, st.e, Je, st.S);
+    double S = 0.0;
+    const bool has_root = S_known ? (S = *S_known, true) : entropy_root_(m, x, st.e, Je, S);
+    const bool beyond_tension = x < 0.0 && !has_root;
     if (!beyond_tension) {
-      st.S = entropy_(m, st.rho, x, st.e, Je, st.c);
+      st.S =
+          S_known || (has_root && std::isfinite(st.e)) ? S : entropy_(m, st.rho, x, st.e, Je, st.c);
       st.p = pressure_(m, st.rho, x, st.S);
     }
     if (beyond_tension || -st.p > par_.tensile_limit) {
@@ -474,10 +483,12 @@ void TwoPhase::finish(PointState& st, double Je, double x) const {
   st.sound_speed = longitudinal_sound_speed_(m, rho_eos, x, st.S);
   st.damage_rate = 0.0;
   if (par_.A_c0 > 0.0 && st.c < 1.0) {
+    // Not cavitated (c < 1): st.p and st.q are the kinetics' p and q at this c.
     const double scale = 2.0 * m.G * par_.rho0;
-    const FrozenMechanics f{st.rho, Je, spread_for_switch(st.s, 1.0 / scale, Je, scale, scale),
+    const FrozenMechanics f{st.rho, x, Je, spread_for_switch(st.s, 1.0 / scale, Je, scale, scale),
                             st.S};
-    st.damage_rate = damage_rate(f, st.c);
+    st.damage_rate =
+        damage_coefficient_(m, st.p, &st.q, f, st.c) * (st.c + par_.c_eps) * (1.0 - st.c);
   }
 }
 

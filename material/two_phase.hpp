@@ -84,9 +84,10 @@ class TwoPhase {
   // The kinetics' driving stress sigma = A_S H(smax - smin - sigma_p) sigma_e + A_P H(p) p.
   double damage_driver(const Mat3& s, double p) const;
   // Coefficient r = A_c0 max(-q, 0) psi_0 of dc/dt = r (c + c_eps)(1 - c), with rho, e_ij, S
-  // frozen and the stress taken at c. spread_e = eig_max - eig_min of e_ij.
+  // frozen and the stress taken at c. spread_e = eig_max - eig_min of e_ij; x = ln(rho/rho0),
+  // given by the caller so that the kinetics' substeps do not take the logarithm again.
   struct FrozenMechanics {
-    double rho, Je, spread_e, S;
+    double rho, x, Je, spread_e, S;
   };
   double damage_coefficient(const FrozenMechanics& m, double c) const;
   double damage_rate(const FrozenMechanics& m, double c) const;  // dc/dt
@@ -98,7 +99,8 @@ class TwoPhase {
   void update(PointState& st, const StepKinematics& k) const;
 
  private:
-  void finish(PointState& st, double Je, double x) const;
+  // S_known: the entropy at st.c, x, e and Je if the caller has it (update() at unchanged c).
+  void finish(PointState& st, double Je, double x, const double* S_known = nullptr) const;
   TwoPhaseModuli moduli_derivative(const TwoPhaseModuli& m) const;
   double log_density_ratio(double rho) const;  // x = ln(rho/rho0); StateError if rho <= 0
   // EOS kernels at given moduli and x (update() evaluates the moduli once per c).
@@ -114,6 +116,10 @@ class TwoPhase {
   double longitudinal_sound_speed_(const TwoPhaseModuli& m, double rho, double x, double S) const;
   double spread_for_switch(const Mat3& s, double e_scale, double Je, double scale_low,
                            double scale_high) const;
+  // damage_coefficient() from the moduli m = moduli(c) and the pressure p at c; q = de/dc there
+  // if the caller has it (finish() has), else nullptr and it is evaluated when needed.
+  double damage_coefficient_(const TwoPhaseModuli& m, double p, const double* q,
+                             const FrozenMechanics& f, double c) const;
 
   TwoPhaseParameters par_;
   // Derived constants: phase compliances N_k = M_k^-1 (symmetric 2x2: n11, n12, n22).

@@ -28,7 +28,8 @@ TwoPhase::FrozenMechanics mechanics(const TwoPhase& law, double sigma_e, double 
   const double e_scale = 1.0 / (2.0 * m.G * par.rho0);
   const double tau = sigma_e / std::sqrt(3.0);  // s = tau (e1 e2 + e2 e1)
   const double Je = 2.0 * tau * tau * e_scale * e_scale;
-  return {par.rho0 * std::exp(x), Je, 2.0 * tau * e_scale, 0.0};
+  const double rho = par.rho0 * std::exp(x);
+  return {rho, std::log(rho / par.rho0), Je, 2.0 * tau * e_scale, 0.0};
 }
 
 // Fine-step reference: classical RK4 on dc/dt with dt/1000.
