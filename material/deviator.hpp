@@ -25,16 +25,39 @@ inline void clean_deviator(Mat3& s) {
   s = deviatoric_part(0.5 * (s + s.transpose()));
 }
 
-// Jaumann rotation over dt: s += dt (W s - s W), W the spin (antisymmetric).
+// Jaumann rotation over dt: s += dt (W s - s W), s symmetric and W the spin (antisymmetric);
+// reads the upper triangles. The increment is symmetric and traceless, so its six entries are
+// written out (12 products instead of the two 3x3 products' 54: the rotation was ~5% of the RZ
+// glass step).
 inline void jaumann_rotate(Mat3& s, const Mat3& W, double dt) {
-  s += dt * (W * s - s * W);
+  const double w01 = W(0, 1), w02 = W(0, 2), w12 = W(1, 2);
+  const double s00 = s(0, 0), s11 = s(1, 1), s22 = s(2, 2);
+  const double s01 = s(0, 1), s02 = s(0, 2), s12 = s(1, 2);
+  s(0, 0) = s00 + dt * (2.0 * (w01 * s01 + w02 * s02));
+  s(1, 1) = s11 + dt * (2.0 * (w12 * s12 - w01 * s01));
+  s(2, 2) = s22 - dt * (2.0 * (w02 * s02 + w12 * s12));
+  s(0, 1) = s(1, 0) = s01 + dt * (w01 * (s11 - s00) + w02 * s12 + w12 * s02);
+  s(0, 2) = s(2, 0) = s02 + dt * (w02 * (s22 - s00) + w01 * s12 - w12 * s01);
+  s(1, 2) = s(2, 1) = s12 + dt * (w12 * (s22 - s11) - w01 * s02 - w02 * s01);
 }
 
-// Jaumann rotation over dt, then the elastic trial 2 G D' dt (the order of the contract).
+// Jaumann rotation over dt, then the elastic trial 2 G D' dt (the order of the contract); s
+// comes out exactly symmetric (written so) and traceless to round-off (its trace removed).
 inline void rotate_and_trial(Mat3& s, const StepKinematics& k, double G) {
   jaumann_rotate(s, k.W, k.dt);
-  s += (2.0 * G * k.dt) * deviatoric_part(k.D);
-  clean_deviator(s);
+  const double g = 2.0 * G * k.dt;
+  const Mat3& D = k.D;
+  const double mean_D = D.trace() / 3.0;
+  s(0, 0) += g * (D(0, 0) - mean_D);
+  s(1, 1) += g * (D(1, 1) - mean_D);
+  s(2, 2) += g * (D(2, 2) - mean_D);
+  s(0, 1) = s(1, 0) = s(0, 1) + g * D(0, 1);
+  s(0, 2) = s(2, 0) = s(0, 2) + g * D(0, 2);
+  s(1, 2) = s(2, 1) = s(1, 2) + g * D(1, 2);
+  const double mean_s = s.trace() / 3.0;
+  s(0, 0) -= mean_s;
+  s(1, 1) -= mean_s;
+  s(2, 2) -= mean_s;
 }
 
 }  // namespace sphimpact::material
