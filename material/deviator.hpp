@@ -43,21 +43,31 @@ inline void jaumann_rotate(Mat3& s, const Mat3& W, double dt) {
 
 // Jaumann rotation over dt, then the elastic trial 2 G D' dt (the order of the contract); s
 // comes out exactly symmetric (written so) and traceless to round-off (its trace removed).
-inline void rotate_and_trial(Mat3& s, const StepKinematics& k, double G) {
+// Returns the trial's effective stress, from the entries as they are computed: read back from
+// memory, the scalar stores stalled the vector loads of s.squaredNorm() (store forwarding).
+inline double rotate_and_trial(Mat3& s, const StepKinematics& k, double G) {
   jaumann_rotate(s, k.W, k.dt);
   const double g = 2.0 * G * k.dt;
   const Mat3& D = k.D;
   const double mean_D = D.trace() / 3.0;
-  s(0, 0) += g * (D(0, 0) - mean_D);
-  s(1, 1) += g * (D(1, 1) - mean_D);
-  s(2, 2) += g * (D(2, 2) - mean_D);
-  s(0, 1) = s(1, 0) = s(0, 1) + g * D(0, 1);
-  s(0, 2) = s(2, 0) = s(0, 2) + g * D(0, 2);
-  s(1, 2) = s(2, 1) = s(1, 2) + g * D(1, 2);
-  const double mean_s = s.trace() / 3.0;
-  s(0, 0) -= mean_s;
-  s(1, 1) -= mean_s;
-  s(2, 2) -= mean_s;
+  double s00 = s(0, 0) + g * (D(0, 0) - mean_D);
+  double s11 = s(1, 1) + g * (D(1, 1) - mean_D);
+  double s22 = s(2, 2) + g * (D(2, 2) - mean_D);
+  const double s01 = s(0, 1) + g * D(0, 1);
+  const double s02 = s(0, 2) + g * D(0, 2);
+  const double s12 = s(1, 2) + g * D(1, 2);
+  const double mean_s = (s00 + s11 + s22) / 3.0;
+  s00 -= mean_s;
+  s11 -= mean_s;
+  s22 -= mean_s;
+  s(0, 0) = s00;
+  s(1, 1) = s11;
+  s(2, 2) = s22;
+  s(0, 1) = s(1, 0) = s01;
+  s(0, 2) = s(2, 0) = s02;
+  s(1, 2) = s(2, 1) = s12;
+  const double ss = s00 * s00 + s11 * s11 + s22 * s22 + 2.0 * (s01 * s01 + s02 * s02 + s12 * s12);
+  return std::sqrt(1.5 * ss);
 }
 
 }  // namespace sphimpact::material

@@ -26,8 +26,7 @@ struct VonMisesPlastic {
 
   double shear_modulus() const { return G; }
   void apply(PointState& st, const StepKinematics& k, double /*temperature*/) const {
-    rotate_and_trial(st.s, k, G);
-    const double sigma_trial = effective_stress(st.s);
+    const double sigma_trial = rotate_and_trial(st.s, k, G);
     if (sigma_trial > Y) {
       st.s *= Y / sigma_trial;
       st.eps_p += (sigma_trial - Y) / (3.0 * G);
@@ -70,8 +69,7 @@ struct JohnsonCook {
   }
 
   void apply(PointState& st, const StepKinematics& k, double T) const {
-    rotate_and_trial(st.s, k, G);
-    const double sigma_trial = effective_stress(st.s);
+    const double sigma_trial = rotate_and_trial(st.s, k, G);
     const double thermal = thermal_factor(T);
     // At d = 0 the plastic rate is 0 and the rate factor 1: the elastic limit is the static one.
     const double excess0 = sigma_trial - thermal * hardening(st.eps_p);

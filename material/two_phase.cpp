@@ -379,8 +379,7 @@ void TwoPhase::update(PointState& st, const StepKinematics& k) const {
   }
   const double c0 = st.c;
   const TwoPhaseModuli m0 = moduli(c0);
-  rotate_and_trial(st.s, k, m0.G);
-  const double sigma_trial = effective_stress(st.s);
+  const double sigma_trial = rotate_and_trial(st.s, k, m0.G);
   if (sigma_trial > 0.0) st.s *= relax(sigma_trial, c0, k.dt) / sigma_trial;
 
   // Damage with rho, e_ij and S frozen over the step (S from e at c0).
