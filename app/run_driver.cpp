@@ -16,6 +16,7 @@
 #include "app/scene.hpp"
 #include "app/summary.hpp"
 #include "material/errors.hpp"
+#include "sph/float_environment.hpp"
 #include "sph/solver.hpp"
 
 namespace sphimpact::app {
@@ -74,6 +75,7 @@ int run_scene(const RunOptions& o) {
   using WallClock = std::chrono::steady_clock;
   const auto wall_start = WallClock::now();
   if (o.threads > 0) omp_set_num_threads(o.threads);
+  sph::flush_subnormals_to_zero();  // the pool's threads as well (sph/float_environment.hpp)
   Prepared p = prepare(o);
   Scene& scene = p.scene;
   sph::Solver& solver = p.solver;

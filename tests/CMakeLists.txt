@@ -4,7 +4,8 @@
 include(Catch)
 
 add_library(sphimpact_catch_main STATIC catch_main.cpp)
-target_link_libraries(sphimpact_catch_main PUBLIC Catch2::Catch2)
+target_link_libraries(sphimpact_catch_main PUBLIC Catch2::Catch2 PRIVATE OpenMP::OpenMP_CXX)
+target_include_directories(sphimpact_catch_main PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sphimpact_catch_main PUBLIC
   SPHIMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPHIMPACT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
