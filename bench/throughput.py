@@ -22,7 +22,9 @@ full computation; what dormancy saves is its own row of the savings table. Repor
   - peak memory per particle: /usr/bin/time -v "Maximum resident set size" / particles.
 Savings (glass scene, 1 thread), each a pair of runs that differ in one key:
   - numerics.dormant_particles true / false, on the first microseconds and on the whole run
-    (with a check that both end in the same state: largest position difference);
+    (with a check that both end in the same state: largest position difference); in full
+    mode also at the scene's dx and at half the first rows' dx, and over half and twice
+    the first microseconds (DORMANT_SWEEP);
   - numerics.neighbour_skin 0 (rebuild every step) / default;
   - output about once per step (run.output_interval = the default run's median dt, so
     that the clip to the output time barely changes the steps) / the scene's default.
@@ -73,6 +75,12 @@ REPEATS, REPEATS_AT_1E6 = 3, 1  # runs per case, the fastest kept (best_of)
 EARLY_TIME, QUICK_EARLY_TIME = 2e-6, 1e-6
 WHOLE_DX, EARLY_DX = 5e-4, 2.5e-4
 SKIN_TIME, OUTPUT_TIME = 3e-6, 1e-6
+# Full mode also: the dormant saving against resolution (the scene's own dx and half of
+# EARLY_DX, over EARLY_TIME) and against the window (EARLY_DX over half and twice EARLY_TIME).
+# The active zone is the wave plus a numerical precursor a fixed number of kernel supports
+# wide, so the saving grows with resolution and shrinks as the wave crosses the block.
+DORMANT_SWEEP = ((WHOLE_DX, EARLY_TIME), (EARLY_DX / 2, EARLY_TIME),
+                 (EARLY_DX, EARLY_TIME / 2), (EARLY_DX, EARLY_TIME * 2))
 QUICK_WHOLE_TIME = 5e-6
 # Scenes whose materials need different optional state: a gas (no deviator, damage, entropy or
 # plastic strain), an elastic-plastic metal without damage, the two damage seed scenes.
@@ -236,6 +244,12 @@ def savings_runs(args, binary) -> list[list]:
                     {"numerics.dormant_particles": False}, repeats=1 if args.quick else 2)
         diff = max_position_difference(a, b) if a.ok and b.ok else math.nan
         rows.append(savings_row(label, a, b, f"max position difference {diff:.3e} m"))
+        print(f"  {label}: {rows[-1][6]:.3g}x", flush=True)
+    for dx, t in () if args.quick else DORMANT_SWEEP:
+        label = f"dormant, first {t * 1e6:g} us, dx {dx * 1e3:g} mm"
+        a, b = pair(args, binary, label, {"numerics.dx": dx, "run.end_time": t},
+                    {"numerics.dormant_particles": True}, {"numerics.dormant_particles": False})
+        rows.append(savings_row(label, a, b))
         print(f"  {label}: {rows[-1][6]:.3g}x", flush=True)
     t = QUICK_EARLY_TIME if args.quick else SKIN_TIME
     common = {"numerics.dx": WHOLE_DX, "run.end_time": t}
