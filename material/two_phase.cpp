@@ -76,10 +76,15 @@ TwoPhase::TwoPhase(const TwoPhaseParameters& p) : par_(p) {
   calibrate(p.crushed, 1);
   log_inv_tau_min_ = -std::log(p.tau_max);  // smallest 1/tau
   log_inv_tau_max_ = -std::log(p.tau_min);  // largest 1/tau
+  virgin_moduli_ = mixture_moduli_(0.0);
 }
 
 // ---------------------------------------------------------------- mixture
 TwoPhaseModuli TwoPhase::moduli(double c) const {
+  return c == 0.0 ? virgin_moduli_ : mixture_moduli_(c);
+}
+
+TwoPhaseModuli TwoPhase::mixture_moduli_(double c) const {
   const double n11 = n1_[0] + c * dn_[0], n12 = n1_[1] + c * dn_[1], n22 = n1_[2] + c * dn_[2];
   const double det = n11 * n22 - n12 * n12;
   return {n22 / det, 1.0 / (inv_G1_ + c * d_inv_G_), n12 / det, n11 / det};

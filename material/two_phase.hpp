@@ -102,7 +102,8 @@ class TwoPhase {
   // S_known: the entropy at st.c, x, e and Je if the caller has it (update() at unchanged c).
   void finish(PointState& st, double Je, double x, const double* S_known = nullptr) const;
   TwoPhaseModuli moduli_derivative(const TwoPhaseModuli& m) const;
-  double log_density_ratio(double rho) const;  // x = ln(rho/rho0); StateError if rho <= 0
+  TwoPhaseModuli mixture_moduli_(double c) const;  // what moduli(c) returns, evaluated
+  double log_density_ratio(double rho) const;      // x = ln(rho/rho0); StateError if rho <= 0
   // EOS kernels at given moduli and x (update() evaluates the moduli once per c).
   double energy_(const TwoPhaseModuli& m, double x, double Je, double S) const;
   double pressure_(const TwoPhaseModuli& m, double rho, double x, double S) const;
@@ -127,6 +128,9 @@ class TwoPhase {
   double inv_G1_ = 0.0, d_inv_G_ = 0.0;           // 1/G_1 and 1/G_2 - 1/G_1
   double a_[2] = {0, 0}, b_[2] = {0, 0};          // tau_k = exp(a_k - b_k sigma_e)
   double log_inv_tau_min_ = 0.0, log_inv_tau_max_ = 0.0;
+  // moduli(0), the virgin solid's, kept: most points are undamaged, and the mixture's four
+  // divisions were taken three or four times per update.
+  TwoPhaseModuli virgin_moduli_{};
 };
 
 }  // namespace sphimpact::material
