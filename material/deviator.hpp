@@ -20,15 +20,10 @@ inline double equivalent_strain_rate(const Mat3& D) {
   return std::sqrt(2.0 / 3.0 * deviatoric_part(D).squaredNorm());
 }
 
-// Keeps s exactly symmetric and traceless against round-off drift.
-inline void clean_deviator(Mat3& s) {
-  s = deviatoric_part(0.5 * (s + s.transpose()));
-}
-
 // Jaumann rotation over dt: s += dt (W s - s W), s symmetric and W the spin (antisymmetric);
 // reads the upper triangles. The increment is symmetric and traceless, so its six entries are
-// written out (12 products instead of the two 3x3 products' 54: the rotation was ~5% of the RZ
-// glass step).
+// written out (a third of the multiplications of the two 3x3 products; the rotation was ~5% of
+// the RZ glass step).
 inline void jaumann_rotate(Mat3& s, const Mat3& W, double dt) {
   const double w01 = W(0, 1), w02 = W(0, 2), w12 = W(1, 2);
   const double s00 = s(0, 0), s11 = s(1, 1), s22 = s(2, 2);

@@ -69,3 +69,30 @@ TEST_CASE("Jaumann rotation: a steady spin turns the stress rigidly", "[material
   // Not the identity: the rotation moved the stress by far more than the tolerance.
   CHECK((s0 - exact).norm() > 100 * 2e-5 * s0.norm());
 }
+
+TEST_CASE("Rotation and elastic trial: the deviator and the effective stress returned",
+          "[material][deviator]") {
+  // Against the contract written out: s' = dev(s + dt (W s - s W) + 2 G dt D'), evaluated with
+  // Eigen's products. Tolerances: a few roundings of |s| ~ 1e8 Pa (1e-14 relative) for s', its
+  // trace and the returned effective stress; s' exactly symmetric.
+  std::mt19937_64 rng(13);
+  for (int k = 0; k < 1000; ++k) {
+    const Mat3 a = 1e8 * random_symmetric(rng);
+    const Mat3 s0 = sphimpact::material::deviatoric_part(a);
+    sphimpact::material::StepKinematics kin;
+    kin.D = 1e4 * random_symmetric(rng);
+    kin.W = 1e4 * random_antisymmetric(rng);
+    kin.dt = 1e-7;
+    const double G = 3e10;
+    Mat3 s = s0;
+    const double sigma = sphimpact::material::rotate_and_trial(s, kin, G);
+    const Mat3 expected = sphimpact::material::deviatoric_part(
+        s0 + kin.dt * (kin.W * s0 - s0 * kin.W) +
+        2.0 * G * kin.dt * sphimpact::material::deviatoric_part(kin.D));
+    const double scale = expected.norm();
+    CHECK((s - expected).cwiseAbs().maxCoeff() <= 1e-14 * scale);
+    CHECK((s - s.transpose()).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(std::abs(s.trace()) <= 1e-14 * scale);
+    CHECK(std::abs(sigma - sphimpact::material::effective_stress(s)) <= 1e-14 * sigma);
+  }
+}
