@@ -293,7 +293,7 @@ double TwoPhase::damage_coefficient_(const TwoPhaseModuli& m, double p, const do
 }
 
 double TwoPhase::damage_rate(const FrozenMechanics& f, double c) const {
-  return damage_coefficient(f, c) * (c + par_.c_eps) * (1.0 - c);
+  return rate_from_coefficient_(damage_coefficient(f, c), c);
 }
 
 // dz/dt = (1 + c_eps) r(c) in z = ln((c + c_eps)/(1 - c)): the logistic factor, which makes
@@ -491,8 +491,7 @@ void TwoPhase::finish(PointState& st, double Je, double x, const double* S_known
     const double scale = 2.0 * m.G * par_.rho0;
     const FrozenMechanics f{st.rho, x, Je, spread_for_switch(st.s, 1.0 / scale, Je, scale, scale),
                             st.S};
-    st.damage_rate =
-        damage_coefficient_(m, st.p, &st.q, f, st.c) * (st.c + par_.c_eps) * (1.0 - st.c);
+    st.damage_rate = rate_from_coefficient_(damage_coefficient_(m, st.p, &st.q, f, st.c), st.c);
   }
 }
 

@@ -121,6 +121,10 @@ class TwoPhase {
   // if the caller has it (finish() has), else nullptr and it is evaluated when needed.
   double damage_coefficient_(const TwoPhaseModuli& m, double p, const double* q,
                              const FrozenMechanics& f, double c) const;
+  // dc/dt = r (c + c_eps)(1 - c) from the coefficient r.
+  double rate_from_coefficient_(double r, double c) const {
+    return r * (c + par_.c_eps) * (1.0 - c);
+  }
 
   TwoPhaseParameters par_;
   // Derived constants: phase compliances N_k = M_k^-1 (symmetric 2x2: n11, n12, n22).
