@@ -129,8 +129,11 @@ inline double power(double x, int n, double real_n) {
 // (cfl 0.3 and 0.1 alike), and capped it stays at 1.3x (tests/stress/test_long_runs.cpp).
 // The bar in tension keeps its pairs at 0.97 dx either way: the repulsion that stops clumping
 // comes from pairs near dx, where f is below the cap.
-inline double artificial_stress_weight(double shape_ratio, int n_whole, double n, double epsilon) {
-  return std::min(power(shape_ratio, n_whole, n), 1.0 / epsilon);
+// max_weight: the cap 1 / epsilon, taken once per loop (the division per pair was not hoisted:
+// the loop's stores may alias epsilon).
+inline double artificial_stress_weight(double shape_ratio, int n_whole, double n,
+                                       double max_weight) {
+  return std::min(power(shape_ratio, n_whole, n), max_weight);
 }
 
 }  // namespace sphimpact::sph

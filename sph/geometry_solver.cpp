@@ -650,13 +650,14 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
     Eigen::Matrix<double, kTaylor, D> fitX = Eigen::Matrix<double, kTaylor, D>::Zero();
     std::size_t kept = G::keeps_pair_kernels ? kept_slot(i) : 0;
     const auto list = nl_.of(i);
+    const bool rare_sums = quadratic || xsph_on || reference;  // the sums that need W_ij
     // Sums over a block of interacting pairs; `live` holds only those (see PairBlock::append).
     const auto add_sums = [&](PairBlock<D>& live) {
       const std::size_t interacting = live.n;
-      live.pad(hi);
+      live.pad();
       live.add_gradient_sums(L, M);
       live.n = 0;  // emptied: the entries below stay readable until the next append
-      if (!quadratic && !xsph_on && !reference) return;
+      if (!rare_sums) return;
       for (std::size_t b = 0; b < interacting; ++b) {
         const std::uint32_t j = live.j[b];
         Vec xij, dv;
@@ -679,23 +680,14 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
         if (xsph_on) xsph += (2.0 * w.m[j] / (eta_[i] + eta_[j]) * wk) * dv;
       }
     };
-    PairBlock<D> blk, live;
+    ListedBlock<D> blk;
+    PairBlock<D> live;
     for (std::size_t first = 0; first < list.size(); first += kPairBlock) {
-      blk.n = std::min(kPairBlock, list.size() - first);
-      for (std::size_t b = 0; b < blk.n; ++b) {
-        const std::uint32_t j = list[first + b];
-        blk.j[b] = j;
-        for (int d = 0; d < D; ++d) {
-          blk.x[d][b] = w.x[j * D + std::size_t(d)];
-          blk.v[d][b] = w.v[j * D + std::size_t(d)];
-        }
-        blk.h[b] = w.h[j];
-        blk.volume[b] = volume_[j];
-        blk.live[b] = inactive_pair(i, j, w) ? 0.0 : 1.0;
-      }
-      const std::size_t listed = blk.n;
+      const std::size_t listed = std::min(kPairBlock, list.size() - first);
+      blk.gather(list.data() + first, listed, w.x, w.h,
+                 [&](std::uint32_t j) { return inactive_pair(i, j, w); });
       blk.pad(hi);
-      blk.template accept<K>(xi, vi, hi);
+      blk.template accept<K>(xi, hi);
       if constexpr (G::keeps_pair_kernels) {
         // Compacted without branches: each listed pair writes the next slot, only live ones
         // advance (so no write leaves the row's range).
@@ -707,7 +699,8 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
       }
       for (std::size_t b = 0; b < listed; ++b) {
         if (blk.live[b] == 0.0) continue;
-        live.append(blk, b);
+        const std::uint32_t j = blk.j[b];
+        live.append(blk, b, w.v + j * D, vi, volume_[j], rare_sums);
         if (live.n == kPairBlock) add_sums(live);
       }
     }
@@ -723,7 +716,7 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
       double det = 0.0;
       M.computeInverseAndDetWithCheck(Minv, det, invertible, kMinCorrectionDeterminant);
       if (invertible && std::abs(det) > kMinCorrectionDeterminant) {
-        Lc = L * Minv;
+        Lc.noalias() = L * Minv;
         if (reference) reference_gradient_[i] = LX * Minv;
         if (correction) correction_[i] = Minv.transpose();
       }
@@ -812,9 +805,16 @@ void GeometrySolver<G>::forces(Rates& r) {
   const bool several_bodies =
       std::any_of(w.body, w.body + n_rows, [&](std::int64_t b) { return b != w.body[0]; });
 
-  const ForceTerms terms{art_stress,         corrected,      quadratic,
-                         switched_viscosity, several_bodies, stiff_hourglass,
-                         inv_shape_dp,       n_whole,        G::off_axis_radius(h_max())};
+  const ForceTerms terms{art_stress,
+                         corrected,
+                         quadratic,
+                         switched_viscosity,
+                         several_bodies,
+                         stiff_hourglass,
+                         inv_shape_dp,
+                         n_whole,
+                         art_stress ? 1.0 / num.artificial_stress : 0.0,
+                         G::off_axis_radius(h_max())};
   // The instantiation without tests for the terms the stage does not have (ForcePath).
   const bool plain = !corrected && !art_stress && !several_bodies && !stiff_hourglass;
   const bool tensile_contact = !corrected && !stiff_hourglass;
@@ -904,7 +904,7 @@ void GeometrySolver<G>::force_rows(Rates& r, const View& w, const ForceTerms& te
       // adds zero.
       if (art_stress && (tensile_i || tensile_rows_[j])) {
         const double f = artificial_stress_weight(shape_within<K>(pair.q()) * inv_shape_dp, n_whole,
-                                                  num.artificial_stress_n, num.artificial_stress);
+                                                  num.artificial_stress_n, terms.art_stress_cap);
         const Vec fa = (w.m[j] * f) * ((planar_art_stress_[i] + planar_art_stress_[j]) * grad);
         da += fa;
         dde -= 0.5 * vij.dot(fa);

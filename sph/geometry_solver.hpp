@@ -385,11 +385,13 @@ class GeometrySolver final : public SolverCore {
   struct Pair {
     Vec xij, grad;                             // x_i - x_j, and grad_i W_ij
     double r2 = 0.0, hij = 0.0, factor = 0.0;  // |x_ij|^2, mean h, grad W = factor x_ij
-    // |x_ij| and q = |x_ij| / h_ij, recomputed where needed (the same operations as in
-    // interacting(), so the same bits): the force loop needs them only for the rare
+    // q = |x_ij| / h_ij where the walk had it (ListedBlock::accept), else negative.
+    double known_q = -1.0;
+    // |x_ij| and q, recomputed where needed (the same operations as in interacting() and the
+    // blocks' acceptance, so the same bits): the force loop needs them only for the rare
     // artificial-stress and contact pairs.
     double r() const { return std::sqrt(r2); }
-    double q() const { return Kernel::q(r(), hij); }
+    double q() const { return known_q >= 0.0 ? known_q : Kernel::q(r(), hij); }
   };
   // K: the kernel profile (KernelProfile), chosen once per loop.
   template <class K>
@@ -471,6 +473,7 @@ class GeometrySolver final : public SolverCore {
             pair.r2 = block_.r2[b_];
             pair.hij = block_.h[b_];
             pair.factor = block_.factor[b_];
+            pair.known_q = block_.q[b_];
             pair.grad = pair.factor * pair.xij;
             ++b_;
             return true;
@@ -484,16 +487,10 @@ class GeometrySolver final : public SolverCore {
    private:
     // The next block of listed pairs, gathered and accepted.
     void refill() {
-      block_.n = std::min(kPairBlock, end_ - k_);
-      for (std::size_t b = 0; b < block_.n; ++b) {
-        const std::uint32_t j = list_[k_ + b];
-        block_.j[b] = j;
-        for (int d = 0; d < D; ++d)
-          block_.x[d][b] = w_.x[j * D + std::size_t(d)];
-        block_.h[b] = w_.h[j];
-        block_.live[b] = s_.inactive_pair(i_, j, w_) ? 0.0 : 1.0;
-      }
-      k_ += block_.n;
+      const std::size_t listed = std::min(kPairBlock, end_ - k_);
+      block_.gather(list_ + k_, listed, w_.x, w_.h,
+                    [&](std::uint32_t j) { return s_.inactive_pair(i_, j, w_); });
+      k_ += listed;
       block_.pad(hi_);
       block_.template accept<K>(xi_, hi_);
       b_ = 0;
@@ -547,6 +544,7 @@ class GeometrySolver final : public SolverCore {
     bool art_stress, corrected, quadratic, switched_viscosity, several_bodies, stiff_hourglass;
     double inv_shape_dp;     // 1 / shape(dx / h): the artificial stress weight's reference
     int n_whole;             // whole_exponent(artificial_stress_n)
+    double art_stress_cap;   // 1 / artificial_stress: the weight's cap
     double off_axis_radius;  // RZ: rows beyond it have all pairs off the axis (geometry.hpp)
   };
   // Which rare terms a force loop instantiation tests for per pair, chosen once per stage:
