@@ -1021,42 +1021,58 @@ void GeometrySolver<G>::material_update(const Particles& start, const Rates& r, 
   const double* S0 = start.has("S") ? start.real("S").data() : nullptr;
   const double* ep0 = start.has("eps_p") ? start.real("eps_p").data() : nullptr;
   keep_start_state(start, r);
-  std::size_t failed = std::numeric_limits<std::size_t>::max();
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::size_t failed = kNone, failed_material = kNone;
   std::string failure;
-  for (std::size_t k = 0; k < setup_.materials.size(); ++k) {
-    const auto& idx = members_[k];
+  // The law of material k on its owned row i; a failure keeps the lowest row's message.
+  const auto update_row = [&](const auto& law, std::size_t k, std::size_t i) {
+    if (r.dormant[i]) return;
+    material::PointState st;
+    st.rho = w.rho[i];
+    st.e = w.e[i];
+    if (s0) st.s = tensor_from6(s0 + 6 * i);
+    if (c0) st.c = c0[i];
+    if (S0) st.S = S0[i];
+    if (ep0) st.eps_p = ep0[i];
+    material::StepKinematics kin;
+    r.strain_rate_and_spin(i, kin.D, kin.W);
+    kin.dt = tau;
+    try {
+      law.update(st, kin);
+    } catch (const std::exception& err) {
+#pragma omp critical(sph_material_failure)
+      if (i < failed) failed = i, failed_material = k, failure = err.what();
+      return;
+    }
+    w.store(i, st);
+  };
+  const auto member_rows = [&](std::size_t k, std::size_t first, std::size_t last) {
     std::visit(
         [&](const auto& law) {
-          // With dormant rows (skipped) the rows computed cluster in index ranges (for_rows).
-          for_member_rows(idx, n_owned_, r.n_dormant == 0, kMaterialChunk,
-                          n_owned_ >= kMinParallelParticles, [&](std::size_t n) {
-                            const std::size_t i = idx[n];
-                            if (r.dormant[i]) return;
-                            material::PointState st;
-                            st.rho = w.rho[i];
-                            st.e = w.e[i];
-                            if (s0) st.s = tensor_from6(s0 + 6 * i);
-                            if (c0) st.c = c0[i];
-                            if (S0) st.S = S0[i];
-                            if (ep0) st.eps_p = ep0[i];
-                            material::StepKinematics kin;
-                            r.strain_rate_and_spin(i, kin.D, kin.W);
-                            kin.dt = tau;
-                            try {
-                              law.update(st, kin);
-                            } catch (const std::exception& err) {
-#pragma omp critical(sph_material_failure)
-                              if (i < failed) failed = i, failure = err.what();
-                              return;
-                            }
-                            w.store(i, st);
-                          });
+          for (std::size_t n = first; n < last; ++n)
+            update_row(law, k, members_[k][n]);
         },
         setup_.materials[k].law);
-    if (failed != std::numeric_limits<std::size_t>::max())
-      throw RunError(fmt::format("stage 'material', {}, material '{}': {}", who(failed),
-                                 setup_.materials[k].name, failure));
+  };
+  const bool threads = n_owned_ >= kMinParallelParticles;
+  if (r.n_dormant == 0 && threads) {
+    // Every row computed: contiguous slices balanced on the measured time (the rows of the
+    // materials cost unequal time), one region for all materials.
+    for_member_slices(members_, n_owned_, material_slices_, member_rows);
+  } else {
+    // With dormant rows (skipped) the rows computed cluster in index ranges: dynamic chunks of
+    // each material's members (for_rows).
+    for (std::size_t k = 0; k < setup_.materials.size(); ++k)
+      std::visit(
+          [&](const auto& law) {
+            for_rows(members_[k].size(), false, kMaterialChunk, threads,
+                     [&](std::size_t n) { update_row(law, k, members_[k][n]); });
+          },
+          setup_.materials[k].law);
   }
+  if (failed != kNone)
+    throw RunError(fmt::format("stage 'material', {}, material '{}': {}", who(failed),
+                               setup_.materials[failed_material].name, failure));
 }
 
 // A dormant particle's stage state is its start state (find_dormant): the law's outputs are

@@ -100,6 +100,7 @@
 #include <fmt/format.h>
 
 #include "material/errors.hpp"
+#include "sph/balanced_slices.hpp"
 #include "sph/contact.hpp"
 #include "sph/equations.hpp"
 #include "sph/fields.hpp"
@@ -587,6 +588,7 @@ class GeometrySolver final : public SolverCore {
   // rows), and a refresh per step was 0.5% of the glass run's first microseconds.
   bool ghosts_behind_ = false;
   std::vector<std::vector<std::size_t>> members_;  // owned particles of each material
+  BalancedSlices material_slices_;                 // the material update's rows per thread
   Solver::Clock clock_;
   std::map<std::string, double> timers_;
   Rates rates_n_, rates_h_;  // lagged-midpoint: rates_h_ only (rates_n_ stays empty)

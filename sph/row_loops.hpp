@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "sph/balanced_slices.hpp"
+
 namespace sphimpact::sph {
 
 // Runs body(i) for every i in [0, n). When every row does work (uniform), a static partition:
@@ -31,26 +33,38 @@ void for_rows(std::size_t n, bool uniform, std::size_t chunk, bool threads, Body
   }
 }
 
-// body(k) for every k with rows[k] in [0, n) (rows ascending: the members of one material), each
-// thread taking the members inside its own contiguous slice of [0, n), the slice the static row
-// loops give it, rather than a static share of the members: so a thread writes the rows whose
-// rates it computed (the same cache affinity as for_rows). Dynamic chunks when not uniform.
-template <class Body>
-void for_member_rows(const std::vector<std::size_t>& rows, std::size_t n, bool uniform,
-                     std::size_t chunk, bool threads, Body&& body) {
-  if (!uniform || !threads) return for_rows(rows.size(), uniform, chunk, threads, body);
-#pragma omp parallel
+// range(m, first, last) for each list m of `members` (the ascending owned rows of each
+// material) and the part [first, last) of it inside the calling thread's slice of the rows
+// [0, n), in one parallel region for all lists: the slices of `balance`, rebalanced from the
+// threads' times in this call (sph/balanced_slices.hpp). One region, so the threads wait once
+// per call, on the balance of all lists together, rather than once per list.
+template <class Range>
+void for_member_slices(const std::vector<std::vector<std::size_t>>& members, std::size_t n,
+                       BalancedSlices& balance, Range&& range) {
+  const std::size_t max_threads = std::size_t(omp_get_max_threads());
+  std::vector<BalancedSlices::Slice> used(max_threads, BalancedSlices::Slice{0, 0});
+  std::vector<double> seconds(max_threads, 0.0);
+  std::size_t nt = 1;
+#pragma omp parallel num_threads(int(max_threads))
   {
-    const std::size_t nt = std::size_t(omp_get_num_threads()),
-                      t = std::size_t(omp_get_thread_num());
-    // libgomp's static partition: the first n % nt threads take one row more.
-    const std::size_t q = n / nt, extra = n % nt;
-    const std::size_t lo = t * q + std::min(t, extra), hi = lo + q + (t < extra ? 1 : 0);
-    const auto first = std::lower_bound(rows.begin(), rows.end(), lo);
-    const auto last = std::lower_bound(first, rows.end(), hi);
-    for (auto k = std::size_t(first - rows.begin()); k < std::size_t(last - rows.begin()); ++k)
-      body(k);
+    const std::size_t t = std::size_t(omp_get_thread_num());
+#pragma omp single
+    nt = std::size_t(omp_get_num_threads());  // the implied barrier publishes it
+    const BalancedSlices::Slice slice = balance.slice(t, nt, n);
+    used[t] = slice;
+    const double start = omp_get_wtime();
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      const auto& rows = members[m];
+      const auto first = std::lower_bound(rows.begin(), rows.end(), slice.lo);
+      const auto last = std::lower_bound(first, rows.end(), slice.hi);
+      if (first != last)
+        range(m, std::size_t(first - rows.begin()), std::size_t(last - rows.begin()));
+    }
+    seconds[t] = omp_get_wtime() - start;
   }
+  used.resize(nt);
+  seconds.resize(nt);
+  balance.rebalance(used, seconds, n);
 }
 
 // f(i) for each row i of `rows` (ascending and distinct, among the n owned ones) on the
