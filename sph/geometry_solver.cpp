@@ -637,8 +637,8 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
   const bool reference = w.X != nullptr && num.hourglass_stiffness > 0.0;
   const bool correction = corrected_forces();
   const std::size_t n_active = r.active.size();
-#pragma omp parallel for schedule(static) if (n_active >= kMinParallelParticles)
-  for (std::size_t k = 0; k < n_active; ++k) {
+  // Rows of unequal cost (materials, neighbours, terms): slices balanced on the measured time.
+  for_balanced_rows(n_active, sum_slices_, n_active >= kMinParallelParticles, [&](std::size_t k) {
     const std::size_t i = r.active[k];
     const Eigen::Map<const Vec> xi(w.x + i * D), vi(w.v + i * D);
     const double hi = w.h[i];
@@ -746,7 +746,7 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
     const bool fixed = w.kind[i] == std::int64_t(ParticleKind::kFixed);
     for (int a = 0; a < D; ++a)
       r.dxdt[i * D + a] = vi[a] + (fixed ? 0.0 : num.xsph * xsph[a]);
-  }
+  });
 }
 
 // Momentum and energy: stress, artificial viscosity, artificial stress, hoop terms.
@@ -845,8 +845,8 @@ void GeometrySolver<G>::force_rows(Rates& r, const View& w, const ForceTerms& te
   const double inv_shape_dp = terms.inv_shape_dp;
   const int n_whole = terms.n_whole;
   const std::size_t n_active = r.active.size();
-#pragma omp parallel for schedule(static) if (n_active >= kMinParallelParticles)
-  for (std::size_t k = 0; k < n_active; ++k) {
+  // Rows of unequal cost (materials, neighbours, terms): slices balanced on the measured time.
+  for_balanced_rows(n_active, force_slices_, n_active >= kMinParallelParticles, [&](std::size_t k) {
     const std::size_t i = r.active[k];
     const Eigen::Map<const Vec> xi(w.x + i * D), vi(w.v + i * D);
     const double wi = ring_w_[i], hi = w.h[i];
@@ -950,7 +950,7 @@ void GeometrySolver<G>::force_rows(Rates& r, const View& w, const ForceTerms& te
     for (int c = 0; c < D; ++c)
       r.dvdt[i * D + c] = fixed ? 0.0 : a[c];
     r.dedt[i] = de;
-  }
+  });
 }
 
 template <class G>

@@ -588,7 +588,8 @@ class GeometrySolver final : public SolverCore {
   // rows), and a refresh per step was 0.5% of the glass run's first microseconds.
   bool ghosts_behind_ = false;
   std::vector<std::vector<std::size_t>> members_;  // owned particles of each material
-  BalancedSlices material_slices_;                 // the material update's rows per thread
+  // The rows per thread of the row loops whose rows cost unequal time (for_balanced_rows).
+  BalancedSlices sum_slices_, force_slices_, material_slices_;
   Solver::Clock clock_;
   std::map<std::string, double> timers_;
   Rates rates_n_, rates_h_;  // lagged-midpoint: rates_h_ only (rates_n_ stays empty)

@@ -33,10 +33,42 @@ void for_rows(std::size_t n, bool uniform, std::size_t chunk, bool threads, Body
   }
 }
 
+// body(k) for every k in [0, n) on the threads (from `threads`), each thread over its
+// contiguous slice of `balance`, rebalanced from the threads' times in this call
+// (sph/balanced_slices.hpp): for row loops whose rows cost unequal time, where equal static
+// slices leave a thread waiting and dynamic chunks lose the cache affinity.
+template <class Body>
+void for_balanced_rows(std::size_t n, BalancedSlices& balance, bool threads, Body&& body) {
+  if (!threads) {
+    for (std::size_t k = 0; k < n; ++k)
+      body(k);
+    return;
+  }
+  const std::size_t max_threads = std::size_t(omp_get_max_threads());
+  std::vector<BalancedSlices::Slice> used(max_threads, BalancedSlices::Slice{0, 0});
+  std::vector<double> seconds(max_threads, 0.0);
+  std::size_t nt = 1;
+#pragma omp parallel num_threads(int(max_threads))
+  {
+    const std::size_t t = std::size_t(omp_get_thread_num()),
+                      team = std::size_t(omp_get_num_threads());
+    if (t == 0) nt = team;  // read after the region
+    const BalancedSlices::Slice slice = balance.slice(t, team, n);
+    used[t] = slice;
+    const double start = omp_get_wtime();
+    for (std::size_t k = slice.lo; k < slice.hi; ++k)
+      body(k);
+    seconds[t] = omp_get_wtime() - start;
+  }
+  used.resize(nt);
+  seconds.resize(nt);
+  balance.rebalance(used, seconds, n);
+}
+
 // range(m, first, last) for each list m of `members` (the ascending owned rows of each
 // material) and the part [first, last) of it inside the calling thread's slice of the rows
 // [0, n), in one parallel region for all lists: the slices of `balance`, rebalanced from the
-// threads' times in this call (sph/balanced_slices.hpp). One region, so the threads wait once
+// threads' times in this call (as for_balanced_rows). One region, so the threads wait once
 // per call, on the balance of all lists together, rather than once per list.
 template <class Range>
 void for_member_slices(const std::vector<std::vector<std::size_t>>& members, std::size_t n,
@@ -47,10 +79,10 @@ void for_member_slices(const std::vector<std::vector<std::size_t>>& members, std
   std::size_t nt = 1;
 #pragma omp parallel num_threads(int(max_threads))
   {
-    const std::size_t t = std::size_t(omp_get_thread_num());
-#pragma omp single
-    nt = std::size_t(omp_get_num_threads());  // the implied barrier publishes it
-    const BalancedSlices::Slice slice = balance.slice(t, nt, n);
+    const std::size_t t = std::size_t(omp_get_thread_num()),
+                      team = std::size_t(omp_get_num_threads());
+    if (t == 0) nt = team;  // read after the region
+    const BalancedSlices::Slice slice = balance.slice(t, team, n);
     used[t] = slice;
     const double start = omp_get_wtime();
     for (std::size_t m = 0; m < members.size(); ++m) {
