@@ -33,9 +33,33 @@ void for_rows(std::size_t n, bool uniform, std::size_t chunk, bool threads, Body
   }
 }
 
+// The parallel region of a balanced row loop: each thread runs work(slice) on its slice of
+// `balance` (sph/balanced_slices.hpp), timed, and the slices are rebalanced from those times
+// after the region.
+template <class Work>
+void balanced_region(std::size_t n, BalancedSlices& balance, Work&& work) {
+  const std::size_t max_threads = std::size_t(omp_get_max_threads());
+  std::vector<BalancedSlices::Slice> used(max_threads, BalancedSlices::Slice{0, 0});
+  std::vector<double> seconds(max_threads, 0.0);
+  std::size_t nt = 1;
+#pragma omp parallel num_threads(int(max_threads))
+  {
+    const std::size_t t = std::size_t(omp_get_thread_num()),
+                      team = std::size_t(omp_get_num_threads());
+    if (t == 0) nt = team;  // read after the region
+    const BalancedSlices::Slice slice = balance.slice(t, team, n);
+    used[t] = slice;
+    const double start = omp_get_wtime();
+    work(slice);
+    seconds[t] = omp_get_wtime() - start;
+  }
+  used.resize(nt);
+  seconds.resize(nt);
+  balance.rebalance(used, seconds, n);
+}
+
 // body(k) for every k in [0, n) on the threads (from `threads`), each thread over its
-// contiguous slice of `balance`, rebalanced from the threads' times in this call
-// (sph/balanced_slices.hpp): for row loops whose rows cost unequal time, where equal static
+// contiguous slice of `balance`: for row loops whose rows cost unequal time, where equal static
 // slices leave a thread waiting and dynamic chunks lose the cache affinity.
 template <class Body>
 void for_balanced_rows(std::size_t n, BalancedSlices& balance, bool threads, Body&& body) {
@@ -44,47 +68,20 @@ void for_balanced_rows(std::size_t n, BalancedSlices& balance, bool threads, Bod
       body(k);
     return;
   }
-  const std::size_t max_threads = std::size_t(omp_get_max_threads());
-  std::vector<BalancedSlices::Slice> used(max_threads, BalancedSlices::Slice{0, 0});
-  std::vector<double> seconds(max_threads, 0.0);
-  std::size_t nt = 1;
-#pragma omp parallel num_threads(int(max_threads))
-  {
-    const std::size_t t = std::size_t(omp_get_thread_num()),
-                      team = std::size_t(omp_get_num_threads());
-    if (t == 0) nt = team;  // read after the region
-    const BalancedSlices::Slice slice = balance.slice(t, team, n);
-    used[t] = slice;
-    const double start = omp_get_wtime();
+  balanced_region(n, balance, [&](BalancedSlices::Slice slice) {
     for (std::size_t k = slice.lo; k < slice.hi; ++k)
       body(k);
-    seconds[t] = omp_get_wtime() - start;
-  }
-  used.resize(nt);
-  seconds.resize(nt);
-  balance.rebalance(used, seconds, n);
+  });
 }
 
 // range(m, first, last) for each list m of `members` (the ascending owned rows of each
 // material) and the part [first, last) of it inside the calling thread's slice of the rows
-// [0, n), in one parallel region for all lists: the slices of `balance`, rebalanced from the
-// threads' times in this call (as for_balanced_rows). One region, so the threads wait once
+// [0, n), in one parallel region for all lists (as for_balanced_rows): the threads wait once
 // per call, on the balance of all lists together, rather than once per list.
 template <class Range>
 void for_member_slices(const std::vector<std::vector<std::size_t>>& members, std::size_t n,
                        BalancedSlices& balance, Range&& range) {
-  const std::size_t max_threads = std::size_t(omp_get_max_threads());
-  std::vector<BalancedSlices::Slice> used(max_threads, BalancedSlices::Slice{0, 0});
-  std::vector<double> seconds(max_threads, 0.0);
-  std::size_t nt = 1;
-#pragma omp parallel num_threads(int(max_threads))
-  {
-    const std::size_t t = std::size_t(omp_get_thread_num()),
-                      team = std::size_t(omp_get_num_threads());
-    if (t == 0) nt = team;  // read after the region
-    const BalancedSlices::Slice slice = balance.slice(t, team, n);
-    used[t] = slice;
-    const double start = omp_get_wtime();
+  balanced_region(n, balance, [&](BalancedSlices::Slice slice) {
     for (std::size_t m = 0; m < members.size(); ++m) {
       const auto& rows = members[m];
       const auto first = std::lower_bound(rows.begin(), rows.end(), slice.lo);
@@ -92,11 +89,7 @@ void for_member_slices(const std::vector<std::vector<std::size_t>>& members, std
       if (first != last)
         range(m, std::size_t(first - rows.begin()), std::size_t(last - rows.begin()));
     }
-    seconds[t] = omp_get_wtime() - start;
-  }
-  used.resize(nt);
-  seconds.resize(nt);
-  balance.rebalance(used, seconds, n);
+  });
 }
 
 // f(i) for each row i of `rows` (ascending and distinct, among the n owned ones) on the
