@@ -7,7 +7,8 @@
 // Dynamic chunks balance but lose the cache affinity of the static slices (a core writing lines
 // that the other core holds waits for their invalidation; sph/row_loops.hpp). Contiguous slices
 // that move a little keep most rows on the thread whose cache holds them. Which thread takes a
-// row never changes a result: each row's update reads and writes only its own row.
+// row never changes a result: in these loops a row writes only its own results and reads only
+// what no row of the loop writes.
 #pragma once
 
 #include <algorithm>

@@ -636,6 +636,7 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
   const bool xsph_on = num.xsph != 0.0;
   const bool reference = w.X != nullptr && num.hourglass_stiffness > 0.0;
   const bool correction = corrected_forces();
+  const bool rare_sums = quadratic || xsph_on || reference;  // the sums that need W_ij
   const std::size_t n_active = r.active.size();
   // Rows of unequal cost (materials, neighbours, terms): slices balanced on the measured time.
   for_balanced_rows(n_active, sum_slices_, n_active >= kMinParallelParticles, [&](std::size_t k) {
@@ -650,7 +651,6 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
     Eigen::Matrix<double, kTaylor, D> fitX = Eigen::Matrix<double, kTaylor, D>::Zero();
     std::size_t kept = G::keeps_pair_kernels ? kept_slot(i) : 0;
     const auto list = nl_.of(i);
-    const bool rare_sums = quadratic || xsph_on || reference;  // the sums that need W_ij
     // Sums over a block of interacting pairs; `live` holds only those (see PairBlock::append).
     const auto add_sums = [&](PairBlock<D>& live) {
       const std::size_t interacting = live.n;
@@ -687,7 +687,7 @@ void GeometrySolver<G>::sum_rows(Rates& r, const View& w) {
       blk.gather(list.data() + first, listed, w.x, w.h,
                  [&](std::uint32_t j) { return inactive_pair(i, j, w); });
       blk.pad(hi);
-      blk.template accept<K>(xi, hi);
+      blk.template accept<K, false>(xi, hi);
       if constexpr (G::keeps_pair_kernels) {
         // Compacted without branches: each listed pair writes the next slot, only live ones
         // advance (so no write leaves the row's range).

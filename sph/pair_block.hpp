@@ -113,7 +113,8 @@ struct alignas(64) ListedBlock {
   // The acceptance rule (accepted_factor) and the kernel gradient of kernel profile K, for row
   // i at xi, hi, in one loop over the block without branches, so that GCC vectorises it (sqrt
   // and the division by h_ij included). The block is padded to a multiple of kAcceptChunk.
-  template <class K>
+  // KeepQ: also q (the force loop's artificial stress reads it; the sums do not).
+  template <class K, bool KeepQ = true>
   void accept(const Vec& xi, double hi) {
     for (std::size_t c = 0; c < n; c += kAcceptChunk)
 #pragma omp simd
@@ -126,7 +127,7 @@ struct alignas(64) ListedBlock {
         }
         double hij, mask;
         factor[k] = accepted_factor<K>(d2, hi, h[k], live[k], hij, mask);
-        q[k] = Kernel::q(std::sqrt(d2), hij);  // the sqrt and 1 / h_ij of the factor's
+        if constexpr (KeepQ) q[k] = Kernel::q(std::sqrt(d2), hij);  // the factor's sqrt, 1 / h
         h[k] = hij;
         r2[k] = d2;
         live[k] = mask;
