@@ -337,7 +337,7 @@ void GeometrySolver<G>::refresh_ghosts() {
     std::size_t g1 = g0;
     while (g1 < ng && ghost_plane_[g1] == ghost_plane_[g0])
       ++g1;
-    const bool threads = g1 - g0 >= kMinParallelParticles;
+    const bool threads = g1 - g0 >= kMinParallelGhosts;
 #pragma omp parallel for schedule(dynamic, 1) if (threads)
     for (std::size_t f = 0; f < n_fields; ++f) {
       if (f < reals.size())

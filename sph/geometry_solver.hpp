@@ -127,6 +127,10 @@ constexpr double kMinCorrectionDeterminant = 1e-3;  // below: gradient correctio
 constexpr double kMinQuadraticPivotRatio = 1e-6;
 constexpr std::size_t kMinParallelParticles =
     1024;  // smaller runs: threads cost more than they save
+// Ghost refresh: a ghost copies ~30 fields from a source row that another thread's slice
+// wrote, so one thread alone pays the transfers; on 2 threads at 644 ghosts (glass RZ, 1e4
+// particles, 187 refreshes) 7.4 ms serial against 4.9 ms parallel (4.8 ms on 1 thread).
+constexpr std::size_t kMinParallelGhosts = 128;
 // A particle is quiet when |v| <= f c and |p|, |s_ij| <= f rho c^2 (c its sound speed, so f
 // is a strain). 0 would ask for exact rest, but the SPH sums carry every disturbance one
 // kernel support per stage, ~13 times faster than the sound speed at CFL 0.3, as values like

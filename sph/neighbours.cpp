@@ -183,7 +183,7 @@ SearchBlocks search_rows(const detail::SlabTrees<D>& trees, const double* x,
 // The searched lists as one CSR list: offsets (n + 1, prefix sums of the counts) and indices;
 // the blocks are freed once copied.
 void gather(SearchBlocks& s, std::vector<std::size_t>& offsets,
-            std::vector<std::uint32_t>& indices) {
+            UninitializedVector<std::uint32_t>& indices) {
   const std::size_t n = s.counts.size() - 1;
   offsets.resize(n + 1);
   offsets[0] = 0;
@@ -202,7 +202,7 @@ void gather(SearchBlocks& s, std::vector<std::size_t>& offsets,
 struct RowLists {
   std::vector<std::uint32_t> rows;
   std::vector<std::size_t> offsets;
-  std::vector<std::uint32_t> indices;
+  UninitializedVector<std::uint32_t> indices;
 };
 
 template <int D>
@@ -228,7 +228,7 @@ void NeighbourList<D>::build(const std::vector<double>& positions, std::size_t n
   // length sizes the buffers.
   const double per_query =
       indices_.empty() ? 0.0 : kSpareFactor * double(indices_.size()) / double(size());
-  std::vector<std::uint32_t>().swap(indices_);
+  UninitializedVector<std::uint32_t>().swap(indices_);
   const int n_threads = n_query >= kMinParallelQueries ? omp_get_max_threads() : 1;
   const double* x = positions.data();
   SearchBlocks s;
@@ -323,7 +323,7 @@ void NeighbourList<D>::update(const std::vector<double>& positions, std::size_t 
       offsets[i + 1] = offsets[i] + n;
     }
   }
-  std::vector<std::uint32_t> indices(offsets[n_query]);
+  UninitializedVector<std::uint32_t> indices(offsets[n_query]);
 #pragma omp parallel if (threads)
   {
     const std::size_t nt = std::size_t(omp_get_num_threads());

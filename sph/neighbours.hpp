@@ -25,6 +25,8 @@
 #include <span>
 #include <vector>
 
+#include "sph/uninitialized_vector.hpp"
+
 namespace sphimpact::sph {
 
 template <int D>
@@ -76,11 +78,11 @@ class NeighbourList {
   double closing_bound(const std::vector<double>& positions, std::size_t n_query) const;
 
   std::vector<std::size_t> offsets_;
-  std::vector<std::uint32_t> indices_;
-  std::vector<double> built_at_;  // query positions at build time
-  std::vector<Mirror> images_;    // every composition of mirrors a ghost's displacement can take
-  bool centring_ = true;          // false: too many mirrors, bound about 0 only
-  bool axis_aligned_ = true;      // every mirror flips coordinate axes (diagonal +-1)
+  UninitializedVector<std::uint32_t> indices_;  // each update fills it whole: no zero-fill
+  std::vector<double> built_at_;                // query positions at build time
+  std::vector<Mirror> images_;  // every composition of mirrors a ghost's displacement can take
+  bool centring_ = true;        // false: too many mirrors, bound about 0 only
+  bool axis_aligned_ = true;    // every mirror flips coordinate axes (diagonal +-1)
   std::size_t n_points_ = 0;
   std::size_t searched_ = 0;
   double radius_ = 0.0;
