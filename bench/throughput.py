@@ -5,8 +5,10 @@ taylor_bar_3d.toml: copper, Johnson-Cook), at about 1e4, 1e5 and 1e6 particles, 
 threads; then the savings of skipping what a scene does not need.
 
 Size: dx is scaled from the scene's own (dx = dx0 (N0 / N)^(1/D), N0 from `sphimpact check`).
-Each size runs run.max_steps steps (short: the rate settles after a few steps) with output only
-at the start and the end, each case 3 times (1 at 1e6) with the fastest kept (the machine's
+Each size runs run.max_steps steps with output only at the start and the end: at least STEPS,
+and at least MIN_PARTICLE_STEPS particle-steps (200 steps at 1e4), so that the run's one-off
+start (the first neighbour build, the row slices' first calls) is as small a share at 1e4 as
+at 1e5; each case 3 times (1 at 1e6) with the fastest kept (the machine's
 clock wanders by 10-20% between minutes), and with dormant particles off: in the first steps the wave has
 reached only a few rows of the glass, and the dormant rows would be counted as particle-steps
 at almost no cost (at 1e5: 2.9e6 with them against 7.2e5 without). The rates are those of the
@@ -66,9 +68,15 @@ FULL_SIZES = {LAGGED: (1e5,)}
 QUICK_SIZES = {"glass RZ": (1e4, 1e5), "taylor 3D": (1e4,), LAGGED: (1e4,),
                "glass RZ, midpoint": (1e4, 1e5), "taylor 3D, midpoint": (1e4,)}
 THREADS = (1, 2)
-# The rate settles after a few steps (the neighbour lists are built on the first and then
-# reused within the skin); 1e6 particles take 10 to keep the full run within its budget.
+# The rate settles after a few steps at 1e5 (the neighbour lists are built on the first and
+# then reused within the skin); 1e6 particles take 10 to keep the full run within its budget.
+# At 1e4, 20 steps are too few: on the glass scene the first build alone was 9% of them on one
+# thread and scales 1.3x on two (0.0117 / 0.0089 s), the balanced row slices take ~10 calls to
+# settle, so the 2-thread efficiency of 20 steps (0.77) measured mostly the start (0.84-0.92
+# over 200 steps, sessions 14-15). Full mode therefore gives every size at least
+# MIN_PARTICLE_STEPS particle-steps; quick mode keeps QUICK_STEPS.
 STEPS, QUICK_STEPS, STEPS_AT_1E6 = 20, 10, 10
+MIN_PARTICLE_STEPS = 2e6
 REPEATS, REPEATS_AT_1E6 = 3, 1  # runs per case, the fastest kept (best_of)
 # Savings: the glass run's first microseconds (the wave has crossed ~1/4 of the block by
 # 2 us) and its whole run; --quick uses the scene's dx and shorter windows.
@@ -167,6 +175,8 @@ def throughput_runs(args, binary) -> tuple[list[list], list[list]]:
                 folder = label.replace(",", "").replace(" ", "_")
                 out = os.path.join(args.work_dir, "throughput", folder, f"n{int(n)}_t{threads}")
                 n_steps = STEPS_AT_1E6 if n >= 1e6 else steps
+                if not args.quick:
+                    n_steps = max(n_steps, math.ceil(MIN_PARTICLE_STEPS / n))
                 sets = {"numerics.dx": dx, "run.max_steps": n_steps, "run.output_interval": 1.0,
                         "numerics.dormant_particles": False, **extra}
                 res = best_of(REPEATS_AT_1E6 if n >= 1e6 else (1 if args.quick else REPEATS),

@@ -136,8 +136,13 @@ constexpr std::size_t kMinParallelGhosts = 128;
 // kernel support per stage, ~13 times faster than the sound speed at CFL 0.3, as values like
 // 1e-160 Pa: exact rest is gone from the whole glass block within 0.4 us. f = 1e-20 lies far
 // below what the double state can resolve on top of any wave (2^-53 ~ 1e-16 of a strain of
-// 1e-4 is 1e-20), so the skipped values are lost in round-off once a wave arrives (measured:
-// glass scene at 2 us, largest difference 6e-15 of each field's largest value; find_dormant).
+// 1e-4 is 1e-20), so the skipped values are lost in round-off once a wave arrives. Measured on
+// the glass scene at 22316 particles (2026-12-22): at 0.75 us the largest difference is 3.4e-16
+// of each field's largest value, and both runs take the same 237 steps (to 1.05 us); then a
+// damage-rate limit on dt falls one step apart, and from there the runs differ by the time
+// discretisation's own error (~1e-2 at the damage front), as a change of the CFL number by 1e-13
+// does within 0.75 us. f = 1e-16 would be 2.47 s against 2.68 s over the first 2 us, but already
+// differs by 1.5e-2 at 0.75 us: not the same run.
 constexpr double kQuietFraction = 1e-20;
 // A row's quiet class (GeometrySolver::quiet_row): stirred; quiet at rest; quiet in rigid
 // motion (unstressed and moving, |v| > f c: a projectile in flight ahead of its own wave; the

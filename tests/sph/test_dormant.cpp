@@ -7,8 +7,9 @@
 // round-off, not bitwise.
 // Tolerance, fixed before the run: every field within 1e-12 of its largest magnitude after
 // 20 steps. The frozen values enter at 1e-20 of the scales; what remains is round-off growth
-// (the glass scene at 2 us: 6e-15). A particle wrongly skipped next to the wave misses O(1)
-// of its motion and fails by many orders of magnitude.
+// (the glass scene at 0.75 us: 3.4e-16; kQuietFraction says why later times compare less
+// closely). A particle wrongly skipped next to the wave misses O(1) of its motion and fails
+// by many orders of magnitude.
 #include <catch2/catch.hpp>
 #include <cmath>
 
