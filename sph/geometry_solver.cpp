@@ -1272,7 +1272,7 @@ StepReport GeometrySolver<G>::step(double dt_cap) {
   StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
   // state_n (the fields a step writes), also the rollback copy.
-  const Particles start = timed_start_copy();
+  const Particles& start = kept_start_copy(true);
   for (;;) {
     if (!(dt >= setup_.numerics.dt_min)) {
       roll_back(start);
@@ -1391,7 +1391,7 @@ StepReport GeometrySolver<G>::step_lagged(double dt_cap) {
   const bool healthy_at_start = all_rows_healthy_;
   StepReport report = limited_by(vote, dt_cap);
   double dt = report.limiting.value;
-  const Particles start = timed_start_copy();
+  const Particles& start = kept_start_copy(true);
   const auto fail = [&] {
     predictor_rows_ = nullptr;
     roll_back(start);

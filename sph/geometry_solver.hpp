@@ -621,18 +621,15 @@ class GeometrySolver final : public SolverCore {
   // before the leapfrog's forces, after the material update changed rho).
   void update_row_weights();
   // The start-of-step copy (the integrator's state_n, also the rollback copy), timed as
-  // "integrate".
-  Particles timed_start_copy() {
-    StageTimer t(timers_, "integrate");
-    return copy_on_threads(p_, n_owned_ >= kMinParallelParticles);
-  }
-  // The leapfrog's start copy, kept from step to step: each step copies again only the rows
-  // the last one changed (changed_rows_; a dormant row is not written) and the ghost rows.
-  // Why: the whole copy was ~4% of the glass run's first microseconds, where most rows sleep.
-  // start_current_ false (at first, after mutable_particles()): the whole copy.
+  // "integrate", kept from step to step. The leapfrog copies again only the rows the last step
+  // changed (changed_rows_; a dormant row is not written) and the ghost rows: the whole copy
+  // was ~4% of the glass run's first microseconds, where most rows sleep. The midpoint schemes
+  // (every_row) copy every row, into the kept arrays: a fresh copy each step faulted in ~80 MB
+  // of new pages a step at 1e5 particles, on one thread per field. start_current_ false (at
+  // first, after mutable_particles()): a new copy.
   Particles start_;
   bool start_current_ = false;
-  const Particles& kept_start_copy();
+  const Particles& kept_start_copy(bool every_row = false);
   // Lagged-midpoint: the quiet flags of the step's start state, which find_dormant needs for
   // the evaluation at the half state (the midpoint scheme has them in rates_n_.quiet).
   std::vector<std::uint8_t> start_quiet_;

@@ -175,9 +175,10 @@ void GeometrySolver<G>::leapfrog_kick(const Particles& start, double dt,
 
 // Between steps only a step writes the owned rows (and only its changed_rows_), the start
 // state's evaluation (next_dt) writes ghost rows and rates, and a rollback puts start_ back: so
-// start_ differs from the owned rows only in the last step's changed_rows_.
+// start_ differs from the owned rows only in the last step's changed_rows_. The midpoint schemes
+// (every_row) copy every row.
 template <class G>
-const Particles& GeometrySolver<G>::kept_start_copy() {
+const Particles& GeometrySolver<G>::kept_start_copy(bool every_row) {
   StageTimer t(timers_, "integrate");
   const bool threads = n_owned_ >= kMinParallelParticles;
   std::vector<const Field<double>*> reals;
@@ -200,7 +201,7 @@ const Particles& GeometrySolver<G>::kept_start_copy() {
   // copies rows its own cache holds. (A field per thread, as copy_on_threads does, left each
   // whole field in one core's cache, and the other core's writes to it then waited on
   // invalidations.)
-  const bool all = changed_rows_.size() == n_owned_;
+  const bool all = every_row || changed_rows_.size() == n_owned_;
   const std::size_t n_changed = all ? n_owned_ : changed_rows_.size(), n_ghost = n_rows - n_owned_;
 #pragma omp parallel if (threads)
   {
