@@ -5,11 +5,12 @@ taylor_bar_3d.toml: copper, Johnson-Cook), at about 1e4, 1e5 and 1e6 particles, 
 threads; then the savings of skipping what a scene does not need.
 
 Size: dx is scaled from the scene's own (dx = dx0 (N0 / N)^(1/D), N0 from `sphimpact check`).
-Each size runs run.max_steps steps with output only at the start and the end: at least STEPS,
-and at least MIN_PARTICLE_STEPS particle-steps (200 steps at 1e4), so that the run's one-off
-start (the first neighbour build, the row slices' first calls) is as small a share at 1e4 as
-at 1e5; each case 3 times (1 at 1e6) with the fastest kept (the machine's
-clock wanders by 10-20% between minutes), and with dormant particles off: in the first steps the wave has
+Each size runs run.max_steps steps with output only at the start and the end: STEPS
+(STEPS_AT_1E6 at 1e6; QUICK_STEPS in quick mode), and in full mode at least MIN_PARTICLE_STEPS
+particle-steps (200 steps at 1e4), so that the run's one-off start (the first neighbour build,
+the row slices' first calls) is as small a share at 1e4 as at 1e5. Each case runs 3 times (1 at
+1e6) with the fastest kept (the machine's clock wanders by 10-20% between minutes), and with
+dormant particles off: in the first steps the wave has
 reached only a few rows of the glass, and the dormant rows would be counted as particle-steps
 at almost no cost (at 1e5: 2.9e6 with them against 7.2e5 without). The rates are those of the
 full computation; what dormancy saves is its own row of the savings table. Reported per run:
